@@ -1,0 +1,6 @@
+# Each sub-module is its own library with its own include/; added in dependency order.
+foreach(sub capture face cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()

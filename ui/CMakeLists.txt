@@ -1,0 +1,1 @@
+# faceover-studio, the operator's Qt application, is a later issue; nothing is built here yet.
