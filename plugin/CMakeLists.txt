@@ -1,6 +1,6 @@
 # The faceover plugin: a MODULE library that exports exactly one symbol,
 # vsp_plugin_get_api (see host_sdk_stub/abi/include/vsp/vsp_plugin.h).
-add_library(faceover_plugin MODULE src/entry.cpp src/instance.cpp src/params.cpp)
+add_library(faceover_plugin MODULE src/entry.cpp src/instance.cpp src/params.cpp src/pipeline.cpp)
 set_target_properties(faceover_plugin PROPERTIES
   OUTPUT_NAME faceover PREFIX ""
   C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

@@ -1,1 +1,62 @@
-// placeholder
+#include "instance.h"
+
+#include <cstring>
+
+#include "pipeline.h"
+
+namespace faceover::plugin {
+
+Instance::Instance(const VspInstanceDesc& desc) : desc_(desc), settings_(Settings::defaults()) {}
+
+Instance::~Instance() = default;
+
+VspResult Instance::set_param(uint32_t index, const VspParamValue& value) {
+  std::string error;
+  Settings next = settings_;
+  const VspResult r = apply_param(next, index, value, error);
+  if (r != VSP_OK) {
+    host_log(VSP_LOG_ERROR, "faceover: " + error);
+    return r;
+  }
+  if (param_table()[index].flags & VSP_PARAM_FLAG_RESTART) restart_pending_ = true;
+  settings_ = std::move(next);
+  if (pipeline_ && !restart_pending_) pipeline_->update_live_settings(settings_);
+  return VSP_OK;
+}
+
+VspResult Instance::get_info(VspInstanceInfo& info) {
+  if (restart_pending_ || !pipeline_) {
+    pipeline_.reset();
+    pipeline_ = std::make_unique<Pipeline>(desc_, settings_);
+    restart_pending_ = false;
+  }
+  info.latency_frames = pipeline_->latency_frames();
+  return VSP_OK;
+}
+
+VspResult Instance::process(const VspTick& tick, const VspImage* programme, VspLayer& layer, VspFaceFrame& face) {
+  (void)programme;  // the programme is not needed to draw a face-over layer
+  if (layer.format != VSP_PIX_RGBA32F || layer.width != desc_.width || layer.height != desc_.height ||
+      layer.row_bytes < static_cast<int64_t>(layer.width * 4 * sizeof(float))) {
+    host_log(VSP_LOG_ERROR, "faceover process: the layer must be RGBA32F at the instance size " +
+                                std::to_string(desc_.width) + "x" + std::to_string(desc_.height));
+    return VSP_ERR_UNSUPPORTED;
+  }
+  // Fail transparent: the layer is cleared and the record stamped before anything can fail,
+  // so even an error below leaves well-defined outputs.
+  for (uint32_t y = 0; y < layer.height; ++y)
+    std::memset(static_cast<char*>(layer.pixels) + y * layer.row_bytes, 0, layer.width * 4 * sizeof(float));
+  const uint32_t face_size = face.struct_size;
+  std::memset(&face, 0, std::min<size_t>(face_size, sizeof(VspFaceFrame)));
+  face.struct_size = face_size;
+  face.timecode = tick.timecode;
+
+  if (restart_pending_ || !pipeline_) {
+    pipeline_.reset();  // joins the old threads before the new camera opens
+    pipeline_ = std::make_unique<Pipeline>(desc_, settings_);
+    restart_pending_ = false;
+  }
+  return pipeline_->process(tick, layer, face);
+}
+
+}  // namespace faceover::plugin

@@ -1,1 +1,136 @@
-// placeholder
+#include "params.h"
+
+#include <cmath>
+
+namespace faceover::plugin {
+namespace {
+
+constexpr uint32_t kSize = sizeof(VspParamInfo);
+
+// clang-format off
+const VspParamInfo kParams[kParamCount] = {
+  {kSize, VSP_PARAM_STRING, "camera", "Face camera",
+   "Capture spec: gige:<id>, v4l2:/dev/videoN or file:<path>[?options]; empty = no camera.",
+   0, 0, 0, "", VSP_PARAM_FLAG_RESTART, 0},
+  {kSize, VSP_PARAM_STRING, "camera_sync", "Camera sync",
+   "live: capture and tracking on their own threads, the newest frame wins; "
+   "lockstep: one file frame per tick, deterministic (offline, tests).",
+   0, 0, 0, "live", VSP_PARAM_FLAG_RESTART, 0},
+  {kSize, VSP_PARAM_STRING, "profile", "Actor profile",
+   "Path of the actor profile JSON (eye templates, neutral head, thresholds); "
+   "empty = calibrate on the first tracked frame.",
+   0, 0, 0, "", VSP_PARAM_FLAG_RESTART, 0},
+  {kSize, VSP_PARAM_STRING, "layer_mode", "Layer",
+   "transparent: no pixels; feedback: the tracker's feedback display (paper Fig. 8).",
+   0, 0, 0, "feedback", 0, 0},
+  {kSize, VSP_PARAM_DOUBLE, "overlay_opacity", "Feedback opacity",
+   "Alpha of the feedback layer, 0..1.", 0, 1, 1, "", 0, 0},
+  {kSize, VSP_PARAM_STRING, "osc_target", "OSC target",
+   "host:port to stream FAPs, AUs and head pose over OSC (liblo); empty = off.",
+   0, 0, 0, "", VSP_PARAM_FLAG_RESTART, 0},
+  {kSize, VSP_PARAM_STRING, "fap_file", "FAP file",
+   "Path of an MPEG-4 .fap file (plus .timecode.csv sidecar) written when the instance closes; empty = off.",
+   0, 0, 0, "", VSP_PARAM_FLAG_RESTART, 0},
+  {kSize, VSP_PARAM_BOOL, "blink", "Blinking",
+   "Time-based blinking (secondary behaviour).", 0, 1, 1, "", VSP_PARAM_FLAG_RESTART, 0},
+  {kSize, VSP_PARAM_DOUBLE, "idle_noise", "Idle motion",
+   "Scale of the Perlin-noise idle motion on head and brows, 0..2 (1 = designed amount).",
+   0, 2, 1, "", VSP_PARAM_FLAG_RESTART, 0},
+  {kSize, VSP_PARAM_DOUBLE, "loss_hold_s", "Hold on loss",
+   "Seconds the last pose is held after tracking is lost before easing into idle, 0..10.",
+   0, 10, 0.5, "", VSP_PARAM_FLAG_RESTART, 0},
+};
+// clang-format on
+
+bool one_of(const std::string& v, std::initializer_list<const char*> allowed, std::string& error,
+            const char* name) {
+  for (const char* a : allowed)
+    if (v == a) return true;
+  error = std::string("parameter '") + name + "': '" + v + "' is not one of";
+  for (const char* a : allowed) error += std::string(" '") + a + "'";
+  return false;
+}
+
+}  // namespace
+
+const VspParamInfo* param_table() { return kParams; }
+
+Settings Settings::defaults() {
+  Settings s;
+  s.camera = kParams[0].default_string;
+  s.camera_sync = kParams[1].default_string;
+  s.profile = kParams[2].default_string;
+  s.layer_mode = kParams[3].default_string;
+  s.overlay_opacity = kParams[4].default_value;
+  s.osc_target = kParams[5].default_string;
+  s.fap_file = kParams[6].default_string;
+  s.blink = kParams[7].default_value != 0;
+  s.idle_noise = kParams[8].default_value;
+  s.loss_hold_s = kParams[9].default_value;
+  return s;
+}
+
+VspResult apply_param(Settings& s, uint32_t index, const VspParamValue& value, std::string& error) {
+  if (index >= kParamCount) {
+    error = "parameter index " + std::to_string(index) + " is out of range (the table has " +
+            std::to_string(kParamCount) + ")";
+    return VSP_ERR_INVALID_ARG;
+  }
+  const VspParamInfo& info = kParams[index];
+  if (value.struct_size < offsetof(VspParamValue, s) + sizeof(value.s)) {
+    error = std::string("parameter '") + info.name + "': VspParamValue.struct_size too small";
+    return VSP_ERR_INVALID_ARG;
+  }
+  if (value.type != info.type) {
+    error = std::string("parameter '") + info.name + "': wrong value type";
+    return VSP_ERR_INVALID_ARG;
+  }
+  double number = 0;
+  std::string text;
+  switch (info.type) {
+    case VSP_PARAM_BOOL:
+      if (value.i != 0 && value.i != 1) {
+        error = std::string("parameter '") + info.name + "': a bool is 0 or 1";
+        return VSP_ERR_OUT_OF_RANGE;
+      }
+      number = static_cast<double>(value.i);
+      break;
+    case VSP_PARAM_INT: number = static_cast<double>(value.i); break;
+    case VSP_PARAM_DOUBLE: number = value.d; break;
+    case VSP_PARAM_STRING:
+      if (!value.s) {
+        error = std::string("parameter '") + info.name + "': NULL string";
+        return VSP_ERR_INVALID_ARG;
+      }
+      text = value.s;
+      break;
+    default: return VSP_ERR_INVALID_ARG;
+  }
+  if (info.type != VSP_PARAM_STRING && (!std::isfinite(number) || number < info.min_value || number > info.max_value)) {
+    error = std::string("parameter '") + info.name + "': " + std::to_string(number) + " is outside " +
+            std::to_string(info.min_value) + ".." + std::to_string(info.max_value);
+    return VSP_ERR_OUT_OF_RANGE;
+  }
+  switch (static_cast<ParamId>(index)) {
+    case ParamId::Camera: s.camera = text; break;
+    case ParamId::CameraSync:
+      if (!one_of(text, {"live", "lockstep"}, error, info.name)) return VSP_ERR_OUT_OF_RANGE;
+      s.camera_sync = text;
+      break;
+    case ParamId::Profile: s.profile = text; break;
+    case ParamId::LayerMode:
+      if (!one_of(text, {"transparent", "feedback"}, error, info.name)) return VSP_ERR_OUT_OF_RANGE;
+      s.layer_mode = text;
+      break;
+    case ParamId::OverlayOpacity: s.overlay_opacity = number; break;
+    case ParamId::OscTarget: s.osc_target = text; break;
+    case ParamId::FapFile: s.fap_file = text; break;
+    case ParamId::Blink: s.blink = number != 0; break;
+    case ParamId::IdleNoise: s.idle_noise = number; break;
+    case ParamId::LossHold: s.loss_hold_s = number; break;
+    case ParamId::Count: break;
+  }
+  return VSP_OK;
+}
+
+}  // namespace faceover::plugin

@@ -101,7 +101,7 @@ std::vector<std::string> ColourConfig::views(const std::string& display) const {
 std::string ColourConfig::default_display() const { return impl_->config->getDefaultDisplay(); }
 
 std::string ColourConfig::default_view(const std::string& display) const {
-  views(display);  // validates the display name
+  (void)views(display);  // validates the display name
   return impl_->config->getDefaultView(display.c_str());
 }
 

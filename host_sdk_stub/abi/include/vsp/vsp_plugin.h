@@ -111,7 +111,8 @@ typedef int32_t VspResult;
 #define VSP_PARAM_STRING 4u
 
 /* VspParamInfo.flags */
-#define VSP_PARAM_FLAG_RESTART 1u /* takes effect at the next create() only */
+#define VSP_PARAM_FLAG_RESTART 1u /* a change restarts the instance's pipeline (e.g.
+                                     reopens the camera) at the next process() */
 
 /* ---- Time ------------------------------------------------------------------ */
 

@@ -1,0 +1,35 @@
+// The live chain inside one instance: face camera (capture) -> tracker -> animation
+// chain, with capture and tracking on their own threads so the host's tick never
+// waits on the camera (camera_sync = live), or one file frame tracked per tick on the
+// host's thread (camera_sync = lockstep: deterministic, for offline work and tests).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include <vsp/vsp_plugin.h>
+
+#include "params.h"
+
+namespace faceover::plugin {
+
+class Pipeline {
+ public:
+  /// Opens the camera and starts the threads. A camera that cannot be opened is
+  /// logged and leaves the pipeline running without a face (tracked = 0 every tick).
+  Pipeline(const VspInstanceDesc& desc, const Settings& settings);
+  ~Pipeline();  // stops and joins every thread; writes the .fap file if asked
+
+  /// Settings without VSP_PARAM_FLAG_RESTART (layer mode, opacity).
+  void update_live_settings(const Settings& settings);
+  [[nodiscard]] uint32_t latency_frames() const;
+  /// Fills `face` (timecode already stamped) and draws into the cleared `layer`.
+  VspResult process(const VspTick& tick, VspLayer& layer, VspFaceFrame& face);
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace faceover::plugin
