@@ -1,0 +1,7 @@
+#include "faceover/support/error.h"
+#include "sources.h"
+namespace faceover::capture::detail {
+std::unique_ptr<Source> open_gige_source(const SourceSpec& spec, const OpenOptions&) {
+  throw Error("capture spec '" + spec.text + "': gige sources are not built yet");
+}
+}  // namespace faceover::capture::detail
