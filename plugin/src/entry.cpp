@@ -14,11 +14,6 @@
 namespace faceover::plugin {
 namespace {
 
-// Written once in vsp_plugin_get_api, which the ABI guarantees runs before and never
-// concurrently with any other call; read-only afterwards.
-VspLogFn g_log = nullptr;
-VspHostContext g_ctx = nullptr;
-
 template <class T>
 bool sized(const T* p, size_t needed) {
   return p && p->struct_size >= needed;
@@ -89,7 +84,7 @@ VspResult api_process(VspInstance instance, const VspTick* tick, const VspImage*
   });
 }
 
-void api_unload() { g_log = nullptr; }
+void api_unload() { set_host(nullptr); }
 
 const VspPluginApi kApi = {
     sizeof(VspPluginApi),
@@ -111,11 +106,6 @@ VspPluginApi g_api = kApi;
 
 }  // namespace
 
-void host_log(uint32_t level, const std::string& message) {
-  if (g_log) g_log(g_ctx, level, message.c_str());
-  else std::fprintf(stderr, "faceover: %s\n", message.c_str());
-}
-
 }  // namespace faceover::plugin
 
 extern "C" VSP_EXPORT VspResult vsp_plugin_get_api(uint32_t host_abi_version, const VspHostApi* host,
@@ -124,10 +114,7 @@ extern "C" VSP_EXPORT VspResult vsp_plugin_get_api(uint32_t host_abi_version, co
   try {
     if (!out_api) return VSP_ERR_INVALID_ARG;
     *out_api = nullptr;
-    if (host && host->struct_size >= offsetof(VspHostApi, log) + sizeof(host->log)) {
-      g_log = host->log;
-      g_ctx = host->ctx;
-    }
+    set_host(host);
     if (VSP_ABI_VERSION_MAJOR(host_abi_version) != VSP_ABI_MAJOR) {
       host_log(VSP_LOG_ERROR, "faceover: host ABI " + std::to_string(VSP_ABI_VERSION_MAJOR(host_abi_version)) +
                                   "." + std::to_string(VSP_ABI_VERSION_MINOR(host_abi_version)) +

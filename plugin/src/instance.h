@@ -14,8 +14,16 @@
 
 namespace faceover::plugin {
 
-/// Logs through the host's callback (set once by vsp_plugin_get_api); thread-safe.
+/// Remembers the host's table (log callback, OCIO config, working space). Called by
+/// vsp_plugin_get_api, which the ABI runs before and never concurrently with anything
+/// else; nullptr (from unload) forgets it.
+void set_host(const VspHostApi* host);
+/// Logs through the host's callback; to stderr when there is none. Any thread.
 void host_log(uint32_t level, const std::string& message);
+/// The host's OCIO config ("faceover://default" if it named none) and working space
+/// ("" = the config's scene_linear role).
+std::string host_ocio_config();
+std::string host_working_space();
 
 class Pipeline;
 

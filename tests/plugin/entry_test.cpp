@@ -1,0 +1,162 @@
+// The real faceover.so, loaded and driven through the C ABI exactly as a host does.
+#include <dlfcn.h>
+#include <gtest/gtest.h>
+#include <vsp/vsp_plugin.h>
+
+#include <cmath>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct LogSink {
+  std::mutex m;
+  std::vector<std::pair<uint32_t, std::string>> lines;
+  bool contains(const std::string& s) {
+    std::lock_guard<std::mutex> lock(m);
+    for (auto& l : lines)
+      if (l.second.find(s) != std::string::npos) return true;
+    return false;
+  }
+};
+
+void log_cb(VspHostContext ctx, uint32_t level, const char* msg) {
+  auto* sink = reinterpret_cast<LogSink*>(ctx);
+  std::lock_guard<std::mutex> lock(sink->m);
+  sink->lines.emplace_back(level, msg);
+}
+
+class PluginEntry : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    handle_ = dlopen(FACEOVER_PLUGIN_PATH, RTLD_NOW | RTLD_LOCAL);
+    ASSERT_NE(handle_, nullptr) << dlerror();
+    get_api_ = reinterpret_cast<VspGetApiFn>(dlsym(handle_, VSP_ENTRY_SYMBOL));
+    ASSERT_NE(get_api_, nullptr);
+    host_ = VspHostApi{sizeof(VspHostApi), VSP_ABI_VERSION, reinterpret_cast<VspHostContext>(&sink_),
+                       "entry_test", "faceover://default", "lin_rec709", log_cb};
+  }
+  void TearDown() override {
+    if (handle_) dlclose(handle_);
+  }
+  const VspPluginApi* load() {
+    const VspPluginApi* api = nullptr;
+    EXPECT_EQ(get_api_(VSP_ABI_VERSION, &host_, &api), VSP_OK);
+    return api;
+  }
+  uint32_t param(const VspPluginApi* api, const std::string& name) {
+    for (uint32_t i = 0; i < api->param_count; ++i)
+      if (name == api->params[i].name) return i;
+    ADD_FAILURE() << name;
+    return 0;
+  }
+  void* handle_ = nullptr;
+  VspGetApiFn get_api_ = nullptr;
+  VspHostApi host_{};
+  LogSink sink_;
+};
+
+VspTick tick_at(uint64_t index, uint8_t frames) {
+  VspTick t{};
+  t.struct_size = sizeof t;
+  t.tick_index = index;
+  t.timecode = VspTimecode{10, 0, 0, frames, 0, {0, 0, 0}, 25, 1};
+  return t;
+}
+
+}  // namespace
+
+TEST_F(PluginEntry, ExportsOnlyTheEntrySymbol) {
+  // A symbol from the plugin's internals must not be reachable.
+  EXPECT_EQ(dlsym(handle_, "_ZN8faceover6plugin8host_logEjRKNSt7__cxx1112basic_stringIcSt11char_traitsIcESaIcEEE"),
+            nullptr);
+  EXPECT_NE(dlsym(handle_, "vsp_plugin_get_api"), nullptr);
+}
+
+TEST_F(PluginEntry, RefusesAnotherMajorWithAMessage) {
+  const VspPluginApi* api = reinterpret_cast<const VspPluginApi*>(0x1);
+  EXPECT_EQ(get_api_((2u << 16) | 0u, &host_, &api), VSP_ERR_VERSION);
+  EXPECT_EQ(api, nullptr);
+  EXPECT_TRUE(sink_.contains("host ABI 2.0 refused")) << "no log line";
+  EXPECT_EQ(get_api_(VSP_ABI_VERSION, &host_, nullptr), VSP_ERR_INVALID_ARG);
+}
+
+TEST_F(PluginEntry, AcceptsANewerMinor) {
+  const VspPluginApi* api = nullptr;
+  EXPECT_EQ(get_api_((VSP_ABI_MAJOR << 16) | 7u, &host_, &api), VSP_OK);
+  ASSERT_NE(api, nullptr);
+  EXPECT_EQ(VSP_ABI_VERSION_MAJOR(api->abi_version), VSP_ABI_MAJOR);
+  EXPECT_GE(api->struct_size, sizeof(VspPluginApi));
+  EXPECT_STREQ(api->id, "tv.faceover.faceover");
+  EXPECT_GT(api->param_count, 0u);
+}
+
+TEST_F(PluginEntry, RefusesBadInstanceDescriptions) {
+  const VspPluginApi* api = load();
+  ASSERT_NE(api, nullptr);
+  VspInstance inst = nullptr;
+  VspInstanceDesc desc{sizeof desc, 0, 720, 25, 1, 0};
+  EXPECT_EQ(api->create(&desc, &inst), VSP_ERR_INVALID_ARG);
+  desc.width = 1280;
+  desc.struct_size = 8;
+  EXPECT_EQ(api->create(&desc, &inst), VSP_ERR_INVALID_ARG);
+  EXPECT_EQ(api->create(nullptr, &inst), VSP_ERR_INVALID_ARG);
+  EXPECT_EQ(inst, nullptr);
+  api->destroy(nullptr);  // allowed
+}
+
+// With no camera (or a camera that cannot open) every tick still succeeds: every pixel
+// of the layer transparent, the record stamped with the tick's timecode, tracked = 0.
+TEST_F(PluginEntry, FailsTransparentAndStampsTheTick) {
+  const VspPluginApi* api = load();
+  ASSERT_NE(api, nullptr);
+  VspInstance inst = nullptr;
+  const VspInstanceDesc desc{sizeof desc, 64, 32, 25, 1, 0};
+  ASSERT_EQ(api->create(&desc, &inst), VSP_OK);
+  const VspParamValue cam{sizeof(VspParamValue), VSP_PARAM_STRING, 0, 0, "file:/nonexistent/faceover.mp4"};
+  ASSERT_EQ(api->set_param(inst, param(api, "camera"), &cam), VSP_OK);
+  std::vector<float> pixels(64 * 32 * 4);
+  for (uint8_t f = 0; f < 3; ++f) {
+    std::fill(pixels.begin(), pixels.end(), std::nanf(""));
+    VspLayer layer{sizeof layer, VSP_PIX_RGBA32F, 64, 32, pixels.data(), 64 * 4 * sizeof(float), "lin_rec709"};
+    VspFaceFrame face{};
+    face.struct_size = sizeof face;
+    face.tracked = 7;
+    const VspTick tick = tick_at(f, f);
+    ASSERT_EQ(api->process(inst, &tick, nullptr, &layer, &face), VSP_OK);
+    for (float v : pixels) ASSERT_EQ(v, 0.0f);
+    EXPECT_EQ(face.tracked, 0u);
+    EXPECT_EQ(face.timecode.hours, 10);
+    EXPECT_EQ(face.timecode.frames, f);
+    EXPECT_EQ(face.timecode.rate_num, 25u);
+    EXPECT_EQ(face.struct_size, sizeof face);
+  }
+  EXPECT_TRUE(sink_.contains("/nonexistent/faceover.mp4")) << "the camera failure names the file";
+  api->destroy(inst);
+  api->unload();
+}
+
+TEST_F(PluginEntry, RefusesAWrongLayerAndBadParamsButKeepsWorking) {
+  const VspPluginApi* api = load();
+  ASSERT_NE(api, nullptr);
+  VspInstance inst = nullptr;
+  const VspInstanceDesc desc{sizeof desc, 16, 16, 25, 1, 0};
+  ASSERT_EQ(api->create(&desc, &inst), VSP_OK);
+  std::vector<float> pixels(32 * 32 * 4);
+  VspLayer wrong{sizeof wrong, VSP_PIX_RGBA32F, 32, 32, pixels.data(), 32 * 4 * sizeof(float), "lin_rec709"};
+  VspFaceFrame face{};
+  face.struct_size = sizeof face;
+  const VspTick tick = tick_at(0, 0);
+  EXPECT_EQ(api->process(inst, &tick, nullptr, &wrong, &face), VSP_ERR_UNSUPPORTED);
+  const VspParamValue big{sizeof(VspParamValue), VSP_PARAM_DOUBLE, 0, 99.0, nullptr};
+  EXPECT_EQ(api->set_param(inst, param(api, "overlay_opacity"), &big), VSP_ERR_OUT_OF_RANGE);
+  EXPECT_TRUE(sink_.contains("overlay_opacity"));
+  EXPECT_EQ(api->set_param(inst, 9999, &big), VSP_ERR_INVALID_ARG);
+  VspLayer right{sizeof right, VSP_PIX_RGBA32F, 16, 16, pixels.data(), 16 * 4 * sizeof(float), "lin_rec709"};
+  EXPECT_EQ(api->process(inst, &tick, nullptr, &right, &face), VSP_OK);
+  VspInstanceInfo info{sizeof info, 12345};
+  EXPECT_EQ(api->get_info(inst, &info), VSP_OK);
+  EXPECT_LT(info.latency_frames, 100u);
+  api->destroy(inst);
+}
