@@ -1,0 +1,71 @@
+// faceover/host/exr_output.h — one multi-part OpenEXR file per output frame.
+//
+// Layout (docs/vshost.md has the full table):
+//   part 0 "composite": R, G, B, A half, the scene-linear composite in the working space;
+//   part 1 "avatar":    R, G, B, A half, the plugin's layer (premultiplied fill + alpha
+//                        key); all zero when the plugin failed that tick.
+// ZIP compression, scanline images, data window = display window = the output size.
+// Both parts carry the same standard attributes (timeCode and chromaticities must
+// be identical across parts by the multi-part rules):
+//   timeCode         Imf::TimeCode from Timecode::to_smpte_bcd() (drop-frame flag set
+//                    for DF rates);
+//   framesPerSecond  Imf::Rational(rate.num, rate.den), e.g. 30000/1001;
+//   chromaticities   the working space's primaries and white (Rec.709/D65 for
+//                    lin_rec709, AP1/ACES white for acescg, AP0 for aces2065_1);
+//                    omitted, with a warning, for a working space it does not know;
+// and the tick's face record as custom attributes:
+//   faceover.tracked (int 0/1), faceover.confidence (float), faceover.faps
+//   (floatvector, 68 values, FAP n at index n-1, 0 where absent), faceover.fapMask
+//   (string of 68 '0'/'1', character n-1 = FAP n present), faceover.fapu (floatvector,
+//   5), faceover.latencyFrames (int), faceover.sourceTimestampNs and
+//   faceover.sourceSequence (string, decimal: uint64 fits no EXR number type),
+//   faceover.timecode (string, the face record's own timecode), plus
+//   faceover.tick (string, decimal), faceover.layerComposited (int 0/1) and
+//   faceover.pluginResult (string, e.g. "VSP_OK").
+// Each file is written through faceover::write_file_atomic_with, so a reader never
+// sees a torn EXR.
+//
+// Errors: faceover::Error naming the file. Thread-safe for distinct paths.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <vsp/vsp_plugin.h>
+
+#include "faceover/host/image.h"
+#include "faceover/support/timecode.h"
+
+namespace faceover::host {
+
+/// CIE xy chromaticities of a colour space's primaries and white.
+struct Chromaticities {
+  float red_x, red_y, green_x, green_y, blue_x, blue_y, white_x, white_y;
+};
+
+/// The chromaticities of a known scene-linear space, matched case-insensitively
+/// on the names common configs use ("lin_rec709", "Linear Rec.709 (sRGB)",
+/// "lin_srgb", "acescg", "ACEScg", "ACES - ACEScg", "aces2065_1", "ACES2065-1", ...);
+/// nullopt if unknown.
+std::optional<Chromaticities> chromaticities_for(const std::string& colourspace);
+
+/// Everything the file for one tick records.
+struct FrameRecord {
+  uint64_t tick_index = 0;
+  Timecode timecode;             ///< the tick's time address (and its rate)
+  VspFaceFrame face{};           ///< as the plugin filled it (zeroed on failure)
+  VspResult plugin_result = VSP_OK;
+  bool layer_composited = false;
+};
+
+/// "frame_%06d.exr" for tick `tick_index`.
+std::string exr_frame_name(uint64_t tick_index);
+
+/// Writes the two-part file at `path` atomically. `composite` and `layer` must have
+/// the same size. `chromaticities` nullopt: attribute omitted.
+void write_frame_exr(const std::filesystem::path& path, const ImageRGBA& composite, const ImageRGBA& layer,
+                     const FrameRecord& record, const std::optional<Chromaticities>& chromaticities);
+
+}  // namespace faceover::host

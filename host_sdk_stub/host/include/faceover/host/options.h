@@ -1,0 +1,46 @@
+// faceover/host/options.h — vshost's command line.
+//
+// The flags are listed in vshost_usage() and documented in docs/vshost.md. Parsing
+// checks the syntax and form of every value (rates, timecodes, counts, sizes)
+// without touching files, so a usage error is reported before anything loads.
+// Errors: faceover::Error naming the flag and the value at fault.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "faceover/host/logger.h"
+#include "faceover/support/timecode.h"
+
+namespace faceover::host {
+
+struct HostOptions {
+  bool help = false;
+  bool version = false;
+  std::string plugin_path;                   ///< --plugin (required unless --help/--version)
+  bool list_params = false;                  ///< --list-params
+  std::vector<std::string> params;           ///< --param name=value, in order
+  FrameRate rate;                            ///< --fps (default 25)
+  Timecode start;                            ///< --timecode (default 00:00:00:00)
+  uint64_t frames = 0;                       ///< --frames (default: one second of ticks)
+  bool realtime = false;                     ///< --realtime
+  std::optional<std::string> plate;          ///< --plate
+  std::optional<std::string> plate_colourspace;  ///< --plate-colourspace
+  std::optional<int> width_px, height_px;    ///< --width / --height
+  std::optional<std::string> ocio_config;    ///< --ocio-config (else $OCIO, else default)
+  std::optional<std::string> working_space;  ///< --working-space (else the scene_linear role)
+  std::optional<std::string> display, view;  ///< --display / --view (else the config's defaults)
+  std::optional<std::string> out_dir;        ///< --out
+  std::optional<std::string> preview_path;   ///< --preview
+  LogLevel log_level = LogLevel::info;       ///< --log-level
+};
+
+/// The --help text.
+std::string vshost_usage();
+
+/// Parses argv[1..]; throws faceover::Error (a usage error) naming the flag.
+HostOptions parse_host_options(const std::vector<std::string>& args);
+
+}  // namespace faceover::host

@@ -1,0 +1,144 @@
+#include "faceover/host/options.h"
+
+#include <charconv>
+
+#include "faceover/support/error.h"
+
+namespace faceover::host {
+namespace {
+
+template <typename T>
+T parse_number(const std::string& flag, const std::string& text, T min_value, T max_value) {
+  T v{};
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || ec != std::errc() || ptr != text.data() + text.size() || v < min_value || v > max_value) {
+    throw Error(flag + " '" + text + "': expected an integer in [" + std::to_string(min_value) + ", " +
+                std::to_string(max_value) + "]");
+  }
+  return v;
+}
+
+LogLevel parse_level(const std::string& text) {
+  if (text == "error") return LogLevel::error;
+  if (text == "warning") return LogLevel::warning;
+  if (text == "info") return LogLevel::info;
+  if (text == "debug") return LogLevel::debug;
+  throw Error("--log-level '" + text + "': expected error, warning, info or debug");
+}
+
+}  // namespace
+
+std::string vshost_usage() {
+  return R"(usage: vshost --plugin PATH [options]
+
+Runs a VSP plugin on a clock, composites its layer over a background plate in
+scene-linear light and writes EXR frames, a JSON-lines face sidecar and a preview.
+
+plugin
+  --plugin PATH             the plugin shared object (an explicit path)
+  --list-params             print the plugin's parameter table and exit
+  --param NAME=VALUE        set a parameter before the first tick (repeatable)
+clock
+  --fps RATE                24, 25, 30, 50, 60, 23.976, 29.97, 29.97df, 59.94, 59.94df,
+                            or NUM/DEN[df] (default 25)
+  --timecode HH:MM:SS:FF    start time address (';' before FF for drop-frame;
+                            default 00:00:00:00)
+  --frames N                ticks to run (default: one second)
+  --realtime                pace ticks on CLOCK_MONOTONIC (default: as fast as possible)
+picture
+  --plate PATH              still image, image sequence (name_%04d.png), video or EXR
+                            (default: a generated neutral studio gradient)
+  --plate-colourspace NAME  the plate's OCIO colour space (default: srgb_texture,
+                            lin_rec709 for EXR)
+  --width PX --height PX    output size (default: the plate's size, else 1280x720)
+colour
+  --ocio-config PATH        OCIO config (default: $OCIO, else faceover://default)
+  --working-space NAME      scene-linear blending space (default: the scene_linear role)
+  --display NAME            OCIO display for the preview (default: the config's first)
+  --view NAME               OCIO view (default: the display's first)
+output
+  --out DIR                 write DIR/frame_%06d.exr and DIR/faces.jsonl
+  --preview FILE            write an 8-bit display-referred preview video (.mp4, .avi)
+  --log-level LEVEL         error, warning, info (default) or debug
+  --help, --version
+
+exit status: 0 success, 1 runtime failure, 2 usage error
+)";
+}
+
+HostOptions parse_host_options(const std::vector<std::string>& args) {
+  HostOptions o;
+  std::optional<std::string> timecode_text;
+  std::optional<uint64_t> frames;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& flag = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw Error(flag + ": missing value");
+      return args[++i];
+    };
+    if (flag == "--help" || flag == "-h") {
+      o.help = true;
+    } else if (flag == "--version") {
+      o.version = true;
+    } else if (flag == "--plugin") {
+      o.plugin_path = value();
+    } else if (flag == "--list-params") {
+      o.list_params = true;
+    } else if (flag == "--param") {
+      o.params.push_back(value());
+    } else if (flag == "--fps") {
+      const std::string v = value();
+      try {
+        o.rate = FrameRate::parse(v);
+      } catch (const Error& e) {
+        throw Error("--fps '" + v + "': " + e.what());
+      }
+    } else if (flag == "--timecode") {
+      timecode_text = value();
+    } else if (flag == "--frames") {
+      frames = parse_number<uint64_t>(flag, value(), 1, 1'000'000'000ull);
+    } else if (flag == "--realtime") {
+      o.realtime = true;
+    } else if (flag == "--plate") {
+      o.plate = value();
+    } else if (flag == "--plate-colourspace") {
+      o.plate_colourspace = value();
+    } else if (flag == "--width") {
+      o.width_px = parse_number<int>(flag, value(), 1, 16384);
+    } else if (flag == "--height") {
+      o.height_px = parse_number<int>(flag, value(), 1, 16384);
+    } else if (flag == "--ocio-config") {
+      o.ocio_config = value();
+    } else if (flag == "--working-space") {
+      o.working_space = value();
+    } else if (flag == "--display") {
+      o.display = value();
+    } else if (flag == "--view") {
+      o.view = value();
+    } else if (flag == "--out") {
+      o.out_dir = value();
+    } else if (flag == "--preview") {
+      o.preview_path = value();
+    } else if (flag == "--log-level") {
+      o.log_level = parse_level(value());
+    } else {
+      throw Error("unknown option '" + flag + "' (see vshost --help)");
+    }
+  }
+  if (o.help || o.version) return o;
+  if (o.plugin_path.empty()) throw Error("--plugin PATH is required (see vshost --help)");
+  if (o.width_px.has_value() != o.height_px.has_value()) throw Error("--width and --height go together");
+  o.start = Timecode{};
+  o.start.rate = o.rate;
+  if (timecode_text) {
+    try {
+      o.start = Timecode::parse(*timecode_text, o.rate);
+    } catch (const Error& e) {
+      throw Error("--timecode '" + *timecode_text + "' at " + o.rate.to_string() + " fps: " + e.what());
+    }
+  }
+  o.frames = frames.value_or(o.rate.nominal_fps());
+  return o;
+}
+
+}  // namespace faceover::host

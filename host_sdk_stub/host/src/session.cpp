@@ -1,0 +1,189 @@
+#include "faceover/host/session.h"
+
+#include <cmath>
+#include <cstring>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "faceover/host/clock.h"
+#include "faceover/host/composite.h"
+#include "faceover/host/exr_output.h"
+#include "faceover/host/image.h"
+#include "faceover/host/plate.h"
+#include "faceover/host/sidecar.h"
+#include "faceover/support/error.h"
+
+namespace faceover::host {
+namespace {
+
+// The ABI's pixel rules: finite, alpha in [0, 1], RGB 0 where alpha is 0. Returns
+// an empty string if the layer keeps them, else what is wrong at the first bad pixel.
+std::string check_layer(const ImageRGBA& layer) {
+  const float* p = layer.pixels.data();
+  const size_t n = layer.pixels.size();
+  for (size_t i = 0; i < n; i += 4) {
+    const float a = p[i + 3];
+    const bool finite = std::isfinite(p[i]) && std::isfinite(p[i + 1]) && std::isfinite(p[i + 2]) && std::isfinite(a);
+    const bool alpha_ok = a >= 0.0f && a <= 1.0f;
+    const bool premult_ok = a != 0.0f || (p[i] == 0.0f && p[i + 1] == 0.0f && p[i + 2] == 0.0f);
+    if (!finite || !alpha_ok || !premult_ok) {
+      const size_t px = i / 4;
+      const auto x = static_cast<int>(px % static_cast<size_t>(layer.width_px));
+      const auto y = static_cast<int>(px / static_cast<size_t>(layer.width_px));
+      return std::string(!finite ? "a non-finite value" : !alpha_ok ? "alpha outside [0, 1]" : "RGB non-zero where alpha is 0") +
+             " at pixel (" + std::to_string(x) + ", " + std::to_string(y) + ")";
+    }
+  }
+  return {};
+}
+
+int preview_fourcc(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".avi") return cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+  if (ext == ".mp4" || ext == ".mov" || ext == ".m4v" || ext == ".mkv") return cv::VideoWriter::fourcc('m', 'p', '4', 'v');
+  throw Error("--preview '" + path + "': unsupported container (use .mp4, .mov, .mkv or .avi)");
+}
+
+}  // namespace
+
+ColourChoice resolve_colour_choice(const HostOptions& options, const colour::ColourConfig& config) {
+  ColourChoice c;
+  c.working_space = options.working_space.value_or(config.working_space());
+  config.require_colour_space(c.working_space);
+  if (options.plate_colourspace) config.require_colour_space(*options.plate_colourspace);
+  c.display = options.display.value_or(config.default_display());
+  c.view = options.view.value_or(config.default_view(c.display));
+  // Making the processor checks the display and the view and lists the valid names.
+  (void)config.display_view(c.working_space, c.display, c.view);
+  return c;
+}
+
+RunSummary run_session(const HostOptions& options, const colour::ColourConfig& config, const ColourChoice& colour,
+                       const Plugin& plugin, const std::vector<ParamAssignment>& assignments, Logger& logger) {
+  auto plate = open_plate(PlateSpec{options.plate, options.plate_colourspace}, config, colour.working_space);
+  RunSummary summary;
+  summary.width_px = options.width_px.value_or(plate->native_width_px());
+  summary.height_px = options.height_px.value_or(plate->native_height_px());
+  const int w = summary.width_px;
+  const int h = summary.height_px;
+  logger.info("plate: " + (options.plate ? *options.plate : std::string("generated studio gradient")) + " (" +
+              plate->colourspace() + " -> " + colour.working_space + "), output " + std::to_string(w) + "x" +
+              std::to_string(h) + " at " + options.rate.to_string() + " fps from " + options.start.to_string());
+
+  VspInstanceDesc desc{};
+  desc.struct_size = sizeof(desc);
+  desc.width = static_cast<uint32_t>(w);
+  desc.height = static_cast<uint32_t>(h);
+  desc.rate_num = options.rate.num;
+  desc.rate_den = options.rate.den;
+  desc.drop_frame = options.rate.drop_frame ? 1u : 0u;
+  Instance instance(plugin, desc);
+  for (const auto& a : assignments) {
+    const VspParamValue v = a.to_vsp();
+    instance.set_param(*a.spec, v);
+    logger.info("param " + a.spec->name + " = " + a.value_text());
+  }
+  const VspInstanceInfo info = instance.info();
+  logger.info("plugin declares a latency of " + std::to_string(info.latency_frames) + " frame(s)");
+
+  std::optional<FaceSidecar> sidecar;
+  std::filesystem::path out_dir;
+  if (options.out_dir) {
+    out_dir = *options.out_dir;
+    std::error_code ec;
+    std::filesystem::create_directories(out_dir, ec);
+    if (ec || !std::filesystem::is_directory(out_dir)) {
+      throw Error("--out '" + out_dir.string() + "': cannot create the directory" + (ec ? ": " + ec.message() : ""));
+    }
+    sidecar.emplace(out_dir / "faces.jsonl");
+  }
+  const auto chroma = chromaticities_for(colour.working_space);
+  if (options.out_dir && !chroma) {
+    logger.warning("no known chromaticities for working space '" + colour.working_space +
+                   "'; EXR files carry no chromaticities attribute");
+  }
+
+  cv::VideoWriter preview;
+  std::optional<colour::Processor> to_display;
+  if (options.preview_path) {
+    to_display = config.display_view(colour.working_space, colour.display, colour.view);
+    if (!preview.open(*options.preview_path, preview_fourcc(*options.preview_path), options.rate.fps(), cv::Size(w, h))) {
+      throw Error("--preview '" + *options.preview_path + "': OpenCV cannot open a video writer for it");
+    }
+    logger.info("preview: " + *options.preview_path + " through " + colour.display + " / " + colour.view);
+  }
+
+  Clock clock(options.start, options.realtime);
+  ImageRGBA layer(w, h);
+  ImageRGBA empty_layer(w, h);
+  ImageRGBA composite(w, h);
+  ImageRGBA display;
+  cv::Mat bgr8;
+  const std::string& ws = colour.working_space;
+
+  for (uint64_t t = 0; t < options.frames; ++t) {
+    const VspTick tick = clock.next();
+    const ImageRGBA& plate_frame = plate->next(w, h);
+
+    layer.fill(0, 0, 0, 0);
+    VspLayer vsp_layer = layer.as_layer(ws);
+    const VspImage programme = plate_frame.as_image(ws);
+    FrameRecord record;
+    record.tick_index = tick.tick_index;
+    record.timecode = Timecode::from_vsp(tick.timecode);
+    std::memset(&record.face, 0, sizeof(record.face));
+    record.face.struct_size = sizeof(VspFaceFrame);
+
+    record.plugin_result = instance.process(tick, &programme, vsp_layer, record.face);
+    bool use_layer = record.plugin_result == VSP_OK;
+    if (!use_layer) {
+      logger.warning("tick " + std::to_string(tick.tick_index) + " (" + record.timecode.to_string() + "): process returned " +
+                     vsp_result_name(record.plugin_result) + "; compositing the plate without a layer");
+    } else if (const std::string bad = check_layer(layer); !bad.empty()) {
+      logger.warning("tick " + std::to_string(tick.tick_index) + ": the layer breaks the ABI pixel rules (" + bad +
+                     "); compositing the plate without it");
+      use_layer = false;
+    }
+    if (!use_layer) {
+      // Nothing the plugin wrote this tick is trusted: only the join key survives.
+      std::memset(&record.face, 0, sizeof(record.face));
+      record.face.struct_size = sizeof(VspFaceFrame);
+      record.face.timecode = tick.timecode;
+      ++summary.plugin_failures;
+    } else {
+      const VspTimecode& ftc = record.face.timecode;
+      const VspTimecode& ttc = tick.timecode;
+      if (ftc.hours != ttc.hours || ftc.minutes != ttc.minutes || ftc.seconds != ttc.seconds ||
+          ftc.frames != ttc.frames) {
+        logger.warning("tick " + std::to_string(tick.tick_index) + ": the face record is not stamped with the tick's timecode");
+      }
+      ++summary.layers_composited;
+    }
+    record.layer_composited = use_layer;
+    const ImageRGBA& used_layer = use_layer ? layer : empty_layer;
+    composite_over(used_layer, plate_frame, composite);
+
+    if (options.out_dir) {
+      write_frame_exr(out_dir / exr_frame_name(tick.tick_index), composite, used_layer, record, chroma);
+      sidecar->append(record, tick.host_time_ns);
+    }
+    if (to_display) {
+      display = composite;
+      to_display->apply(display.pixels.data(), w, h, 4);
+      const cv::Mat rgba(h, w, CV_32FC4, display.pixels.data());
+      cv::Mat bgr;
+      cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
+      bgr.convertTo(bgr8, CV_8UC3, 255.0);
+      preview.write(bgr8);
+    }
+    ++summary.ticks;
+  }
+  summary.late_ticks = clock.late_ticks();
+  logger.info(std::to_string(summary.ticks) + " tick(s): " + std::to_string(summary.layers_composited) +
+              " with a layer, " + std::to_string(summary.plugin_failures) + " without" +
+              (options.realtime ? ", " + std::to_string(summary.late_ticks) + " late" : std::string()));
+  return summary;
+}
+
+}  // namespace faceover::host

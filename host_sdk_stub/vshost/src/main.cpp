@@ -1,0 +1,79 @@
+// vshost — the stub virtual-studio host. The CLI is documented in docs/vshost.md;
+// everything but argument phases and exit codes lives in faceover::host.
+//
+// Exit status: 0 success; 2 a usage error (a bad flag or value, an unknown colour
+// space/display/view, an unknown or out-of-range --param); 1 a runtime failure (a
+// file that cannot be read or written, a plugin that cannot be loaded or created).
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "faceover/colour/colour.h"
+#include "faceover/host/logger.h"
+#include "faceover/host/options.h"
+#include "faceover/host/params.h"
+#include "faceover/host/plugin_loader.h"
+#include "faceover/host/session.h"
+#include "faceover/support/error.h"
+
+namespace {
+
+constexpr int kUsage = 2;
+constexpr int kRuntime = 1;
+
+int run(int argc, char** argv) {
+  using namespace faceover;
+  using namespace faceover::host;
+  int code_on_error = kUsage;
+  try {
+    const HostOptions options = parse_host_options(std::vector<std::string>(argv + 1, argv + argc));
+    if (options.help) {
+      std::cout << vshost_usage();
+      return 0;
+    }
+    if (options.version) {
+      std::cout << "vshost 0.1.0 (VSP ABI " << VSP_ABI_MAJOR << "." << VSP_ABI_MINOR << ")\n";
+      return 0;
+    }
+    Logger logger(options.log_level);
+
+    code_on_error = kRuntime;  // a config file that cannot be read
+    const colour::ColourConfig config = colour::ColourConfig::resolve(options.ocio_config);
+    code_on_error = kUsage;  // names the operator typed
+    const ColourChoice colour = resolve_colour_choice(options, config);
+    logger.info("OCIO config " + config.source() + ", working space " + colour.working_space);
+
+    code_on_error = kRuntime;
+    HostIdentity identity;
+    identity.ocio_config = config.source();
+    identity.working_colourspace = colour.working_space;
+    const auto plugin = Plugin::load(options.plugin_path, identity, logger);
+    if (options.list_params) {
+      std::cout << plugin->name() << " (" << plugin->id() << " " << plugin->version() << ")\n"
+                << format_param_table(plugin->params());
+      return 0;
+    }
+
+    code_on_error = kUsage;
+    std::vector<ParamAssignment> assignments;
+    assignments.reserve(options.params.size());  // to_vsp() points into these
+    for (const auto& text : options.params) assignments.push_back(parse_param_assignment(plugin->params(), text));
+
+    code_on_error = kRuntime;
+    run_session(options, config, colour, *plugin, assignments, logger);
+    return 0;
+  } catch (const faceover::Error& e) {
+    std::cerr << "vshost: " << e.what() << "\n";
+    if (code_on_error == kUsage) std::cerr << "(vshost --help lists the options)\n";
+    return code_on_error;
+  } catch (const std::exception& e) {
+    std::cerr << "vshost: internal error: " << e.what() << "\n";
+    return kRuntime;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return run(argc, argv); }

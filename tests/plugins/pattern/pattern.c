@@ -1,0 +1,192 @@
+/* pattern — a VSP test plugin (C99) that draws a known premultiplied pattern.
+ *
+ * The layer is split into four quadrants (x < width/2 is left, y < height/2 is top):
+ *   top-left      (0, 0, 0, 0)                 fully transparent
+ *   top-right     (0.25, 0.125, 0.0625, 0.5)   half coverage, premultiplied
+ *   bottom-left   (0.8, 0.2, 0.1, 1)           opaque
+ *   bottom-right  br_alpha * (0.2, 0.4, 0.6), alpha br_alpha, times gain for RGB
+ * Parameters (one of each type):
+ *   swap      bool   0..1, default 0    swap the top and bottom halves
+ *   fap       int    3..68, default 3   the FAP number the face record carries
+ *   br_alpha  double 0..1, default 0.25 the bottom-right quadrant's alpha
+ *   gain      double 0..4, default 1    scales the bottom-right quadrant's RGB
+ *   mode      string "quadrants" | "clear", default "quadrants"; "clear" writes a
+ *             fully transparent layer with tracked = 0
+ * Face record per tick: tracked 1, confidence 0.75, latency 2 frames, FAP `fap` =
+ * 100 + tick_index (only that FAP present), fapu (1, 2, 3, 4, 5), source_sequence
+ * = 1000 + tick_index, source_timestamp_ns = host_time_ns - 1000, the tick's timecode.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <vsp/vsp_plugin.h>
+
+typedef struct VspInstance_ {
+  uint32_t width, height;
+  int swap;
+  int64_t fap;
+  double br_alpha, gain;
+  int clear;
+} PatternInstance;
+
+static VspHostApi g_host; /* copied at get_api; read-only afterwards */
+
+static void log_msg(uint32_t level, const char *msg) {
+  if (g_host.log != NULL) g_host.log(g_host.ctx, level, msg);
+}
+
+static const VspParamInfo kParams[] = {
+    {sizeof(VspParamInfo), VSP_PARAM_BOOL, "swap", "Swap halves", "Swap the top and bottom halves of the pattern.", 0, 1, 0, "", 0, 0},
+    {sizeof(VspParamInfo), VSP_PARAM_INT, "fap", "FAP number", "The MPEG-4 FAP number (3..68) the face record carries.", 3, 68, 3, "", 0, 0},
+    {sizeof(VspParamInfo), VSP_PARAM_DOUBLE, "br_alpha", "Bottom-right alpha", "Coverage of the bottom-right quadrant (0..1).", 0, 1, 0.25, "", 0, 0},
+    {sizeof(VspParamInfo), VSP_PARAM_DOUBLE, "gain", "Gain", "Scale of the bottom-right quadrant's premultiplied RGB.", 0, 4, 1, "", 0, 0},
+    {sizeof(VspParamInfo), VSP_PARAM_STRING, "mode", "Mode", "quadrants, or clear for a transparent layer.", 0, 0, 0, "quadrants", 0, 0},
+};
+
+static VspResult create(const VspInstanceDesc *desc, VspInstance *out) {
+  PatternInstance *p;
+  if (desc == NULL || out == NULL || desc->struct_size < sizeof(VspInstanceDesc) || desc->width == 0 || desc->height == 0)
+    return VSP_ERR_INVALID_ARG;
+  p = (PatternInstance *)calloc(1, sizeof *p);
+  if (p == NULL) return VSP_ERR_OUT_OF_MEMORY;
+  p->width = desc->width;
+  p->height = desc->height;
+  p->fap = 3;
+  p->br_alpha = 0.25;
+  p->gain = 1.0;
+  *out = p;
+  return VSP_OK;
+}
+
+static void destroy(VspInstance inst) { free(inst); }
+
+static VspResult set_param(VspInstance p, uint32_t index, const VspParamValue *v) {
+  if (p == NULL || v == NULL || v->struct_size < sizeof(VspParamValue) || index >= sizeof kParams / sizeof kParams[0])
+    return VSP_ERR_INVALID_ARG;
+  if (v->type != kParams[index].type) return VSP_ERR_INVALID_ARG;
+  switch (index) {
+    case 0: p->swap = v->i != 0; return VSP_OK;
+    case 1:
+      if (v->i < 3 || v->i > 68) return VSP_ERR_OUT_OF_RANGE;
+      p->fap = v->i;
+      return VSP_OK;
+    case 2:
+      if (!(v->d >= 0 && v->d <= 1)) return VSP_ERR_OUT_OF_RANGE;
+      p->br_alpha = v->d;
+      return VSP_OK;
+    case 3:
+      if (!(v->d >= 0 && v->d <= 4)) return VSP_ERR_OUT_OF_RANGE;
+      p->gain = v->d;
+      return VSP_OK;
+    case 4:
+      if (v->s == NULL) return VSP_ERR_INVALID_ARG;
+      if (strcmp(v->s, "quadrants") == 0) p->clear = 0;
+      else if (strcmp(v->s, "clear") == 0) p->clear = 1;
+      else {
+        log_msg(VSP_LOG_ERROR, "pattern: mode must be 'quadrants' or 'clear'");
+        return VSP_ERR_OUT_OF_RANGE;
+      }
+      return VSP_OK;
+    default: return VSP_ERR_INVALID_ARG;
+  }
+}
+
+static VspResult get_info(VspInstance p, VspInstanceInfo *info) {
+  if (p == NULL || info == NULL || !VSP_HAS_FIELD(info, VspInstanceInfo, latency_frames)) return VSP_ERR_INVALID_ARG;
+  info->latency_frames = 2;
+  return VSP_OK;
+}
+
+static VspResult process(VspInstance p, const VspTick *tick, const VspImage *programme, VspLayer *layer,
+                         VspFaceFrame *face) {
+  uint32_t x, y;
+  float quad[4][4];
+  (void)programme;
+  if (p == NULL || tick == NULL || layer == NULL || face == NULL) return VSP_ERR_INVALID_ARG;
+  if (tick->struct_size < sizeof(VspTick) || layer->struct_size < sizeof(VspLayer) ||
+      face->struct_size < sizeof(VspFaceFrame))
+    return VSP_ERR_INVALID_ARG;
+  if (layer->format != VSP_PIX_RGBA32F || layer->width != p->width || layer->height != p->height ||
+      layer->row_bytes < (int64_t)(layer->width * 16))
+    return VSP_ERR_UNSUPPORTED;
+
+  /* quad[q]: 0 top-left, 1 top-right, 2 bottom-left, 3 bottom-right. */
+  {
+    const float a = (float)p->br_alpha, g = (float)p->gain;
+    const float q[4][4] = {{0, 0, 0, 0},
+                           {0.25f, 0.125f, 0.0625f, 0.5f},
+                           {0.8f, 0.2f, 0.1f, 1.0f},
+                           {a * 0.2f * g, a * 0.4f * g, a * 0.6f * g, a}};
+    memcpy(quad, q, sizeof quad);
+  }
+  for (y = 0; y < layer->height; ++y) {
+    float *row = (float *)((char *)layer->pixels + (int64_t)y * layer->row_bytes);
+    int bottom = y >= layer->height / 2;
+    if (p->swap) bottom = !bottom;
+    for (x = 0; x < layer->width; ++x) {
+      const int right = x >= layer->width / 2;
+      const float *c = quad[bottom * 2 + right];
+      float *px = row + 4 * x;
+      if (p->clear) {
+        px[0] = px[1] = px[2] = px[3] = 0;
+      } else {
+        px[0] = c[0];
+        px[1] = c[1];
+        px[2] = c[2];
+        px[3] = c[3];
+      }
+    }
+  }
+
+  {
+    const uint32_t size = face->struct_size;
+    memset(face, 0, sizeof *face);
+    face->struct_size = size;
+  }
+  face->timecode = tick->timecode;
+  face->tracked = p->clear ? 0u : 1u;
+  face->confidence = p->clear ? 0.0f : 0.75f;
+  face->latency_frames = 2;
+  face->source_sequence = 1000 + tick->tick_index;
+  face->source_timestamp_ns = tick->host_time_ns > 1000 ? tick->host_time_ns - 1000 : 0;
+  if (!p->clear) {
+    const int n = (int)p->fap;
+    face->fap_mask[(n - 1) / 64] |= (uint64_t)1 << ((n - 1) % 64);
+    face->values[n - 1] = 100.0f + (float)tick->tick_index;
+  }
+  face->fapu[0] = 1;
+  face->fapu[1] = 2;
+  face->fapu[2] = 3;
+  face->fapu[3] = 4;
+  face->fapu[4] = 5;
+  return VSP_OK;
+}
+
+static void unload(void) {}
+
+static const VspPluginApi kApi = {sizeof(VspPluginApi), VSP_ABI_VERSION, "tv.faceover.test.pattern", "Test pattern",
+                                  1, 2, 3, sizeof kParams / sizeof kParams[0], kParams, create, destroy, set_param,
+                                  get_info, process, unload};
+
+VSP_EXPORT VspResult vsp_plugin_get_api(uint32_t host_abi_version, const VspHostApi *host, const VspPluginApi **out_api) {
+  if (out_api == NULL || host == NULL || host->struct_size < sizeof(VspHostApi)) return VSP_ERR_INVALID_ARG;
+  g_host = *host;
+  if (VSP_ABI_VERSION_MAJOR(host_abi_version) != VSP_ABI_MAJOR) {
+    char msg[160];
+    snprintf(msg, sizeof msg, "pattern: host ABI %u.%u refused; this plugin implements %u.%u",
+             (unsigned)VSP_ABI_VERSION_MAJOR(host_abi_version), (unsigned)VSP_ABI_VERSION_MINOR(host_abi_version),
+             (unsigned)VSP_ABI_MAJOR, (unsigned)VSP_ABI_MINOR);
+    log_msg(VSP_LOG_ERROR, msg);
+    return VSP_ERR_VERSION;
+  }
+  {
+    char msg[256];
+    snprintf(msg, sizeof msg, "pattern: host '%s', OCIO config '%s', working space '%s'",
+             host->host_name ? host->host_name : "", host->ocio_config ? host->ocio_config : "",
+             host->working_colourspace ? host->working_colourspace : "");
+    log_msg(VSP_LOG_INFO, msg);
+  }
+  *out_api = &kApi;
+  return VSP_OK;
+}
