@@ -1,0 +1,103 @@
+// faceover/model/head.h — the head model every stage of the modeller works on, and the
+// project's own generic head (the embedded default avatar).
+//
+// Coordinates: metres, MPEG-4 axes: +x is the face's LEFT (the viewer's right when
+// facing it), +y up, +z out of the face. The generic head's origin is on the axis of
+// its cylindrical unwrap: midway between the eyes in x and y, roughly at the ear
+// canals in z. FDP ids are MPEG-4 strings ("3.7"); odd-numbered paired FDPs are on
+// the face's left (x > 0), even-numbered on its right, also for 10.7/10.8.
+//
+// Texture coordinates (uv, (0,0) bottom-left of the texture image): the skin's head
+// and neck are unwrapped cylindrically about y: u = 0.5 + atan2(x, z) / 2pi (the back
+// seam at u = 0 and 1, the face at u = 0.5), v = kHeadV0 + (kHeadV1 - kHeadV0) *
+// (y - y_min) / (y_max - y_min). The ears, eyes, teeth and tongue, which would overlap
+// the head in a cylindrical unwrap, have their own islands above v = kHeadV1.
+//
+// Threading: plain values. Errors: faceover::Error.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "faceover/render/renderer.h"
+
+namespace faceover::model {
+
+/// The meshes a head is made of, in package order. Only Skin is conformed by the
+/// RBF; the others move rigidly (paper §2.2: "taking care not to change the shape of
+/// the eyeballs").
+enum class Part : uint32_t {
+  Skin = 1,        ///< head, neck and ears; the mouth line is open (upper and lower lip are not joined)
+  LeftEye = 2,     ///< the face's left eyeball
+  RightEye = 3,
+  UpperTeeth = 4,
+  LowerTeeth = 5,
+  Tongue = 6,
+};
+/// "skin", "left_eye", "right_eye", "upper_teeth", "lower_teeth", "tongue".
+const char* part_name(Part part);
+/// The inverse of part_name; throws faceover::Error naming `name` if unknown.
+Part part_from_name(const std::string& name);
+
+struct HeadPart {
+  Part part = Part::Skin;
+  render::Mesh mesh;  ///< positions, normals, uvs, indices (no vertex colours)
+};
+
+/// Where an FDP is on a head: a vertex of a part, or (for 7.1 top of spine and 11.5
+/// hair thickness, which are not on any surface) a free point moved with the skin.
+struct FdpLocation {
+  std::optional<Part> part;      ///< empty for a free point
+  int32_t vertex = -1;           ///< index into that part's mesh; -1 for a free point
+  glm::vec3 position{0.0f};      ///< metres, the vertex position (or the free point)
+};
+
+/// Texture-space layout constants (see the file comment).
+inline constexpr float kHeadV0 = 0.0f;
+inline constexpr float kHeadV1 = 0.8f;
+
+struct Head {
+  std::vector<HeadPart> parts;               ///< Skin first, then the others in Part order
+  std::map<std::string, FdpLocation> fdps;   ///< all 84 MPEG-4 FDPs
+  std::array<glm::vec3, 4> neck_ring{};      ///< the dummy points held at zero displacement
+  float y_min = 0.0f, y_max = 0.0f;          ///< the skin's vertical extent used by the unwrap
+  render::Image texture;                     ///< scene-linear RGBA (alpha 1), premultiplied
+
+  [[nodiscard]] const HeadPart& part(Part p) const;
+  [[nodiscard]] HeadPart& part(Part p);
+  /// Recomputes the FDP positions from their vertices (after moving vertices).
+  void refresh_fdp_positions();
+  /// Throws faceover::Error naming `what` and the part/FDP at fault if a mesh is
+  /// malformed, a part is missing or an FDP names a vertex that does not exist.
+  void validate(const std::string& what) const;
+};
+
+/// Area-weighted vertex normals; vertices at the same position (seams) share theirs
+/// unless `weld` is false.
+void compute_normals(render::Mesh& mesh, bool weld = true);
+
+/// Options of the generator (the defaults make the embedded default avatar).
+struct GenericHeadOptions {
+  int columns = 240;           ///< samples around the head (per 360 degrees)
+  int texture_size_px = 1024;  ///< the square skin texture
+};
+
+/// Builds the project's generic head procedurally (deterministic; see
+/// docs/modelling.md "The generic head"): a lathe of superelliptic cross-sections
+/// (cranium, face, jaw, neck) carrying the facial relief as displacements (brow,
+/// eye sockets with open lids, nose, cheekbones, lips with an open mouth line, chin),
+/// two ear shells, two eyeballs, upper and lower teeth arches, a tongue, all 84 FDPs
+/// and a neutral skin texture painted in 3-D and baked into the unwrap.
+Head generate_generic_head(const GenericHeadOptions& options = {});
+
+/// The cylindrical angle about the head's y axis used by the unwrap and the texture
+/// blend: 0 at the front (+z), +pi/2 at the face's left (+x), +-pi at the back.
+float cylinder_angle_rad(glm::vec3 p);
+
+}  // namespace faceover::model

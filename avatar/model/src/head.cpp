@@ -1,0 +1,98 @@
+// Head model helpers: part names, validation, normals.
+#include "faceover/model/head.h"
+
+#include <cmath>
+#include <unordered_map>
+
+#include "faceover/support/error.h"
+
+namespace faceover::model {
+
+const char* part_name(Part part) {
+  switch (part) {
+    case Part::Skin: return "skin";
+    case Part::LeftEye: return "left_eye";
+    case Part::RightEye: return "right_eye";
+    case Part::UpperTeeth: return "upper_teeth";
+    case Part::LowerTeeth: return "lower_teeth";
+    case Part::Tongue: return "tongue";
+  }
+  return "unknown";
+}
+
+Part part_from_name(const std::string& name) {
+  for (Part p : {Part::Skin, Part::LeftEye, Part::RightEye, Part::UpperTeeth, Part::LowerTeeth, Part::Tongue})
+    if (name == part_name(p)) return p;
+  throw Error("unknown head part '" + name +
+              "' (expected skin, left_eye, right_eye, upper_teeth, lower_teeth or tongue)");
+}
+
+const HeadPart& Head::part(Part p) const {
+  for (const auto& hp : parts)
+    if (hp.part == p) return hp;
+  throw Error(std::string("head has no part '") + part_name(p) + "'");
+}
+
+HeadPart& Head::part(Part p) {
+  for (auto& hp : parts)
+    if (hp.part == p) return hp;
+  throw Error(std::string("head has no part '") + part_name(p) + "'");
+}
+
+void Head::refresh_fdp_positions() {
+  for (auto& [id, loc] : fdps)
+    if (loc.part && loc.vertex >= 0) loc.position = part(*loc.part).mesh.positions.at(static_cast<size_t>(loc.vertex));
+}
+
+void Head::validate(const std::string& what) const {
+  if (parts.empty() || parts.front().part != Part::Skin) throw Error(what + ": the first part must be the skin");
+  for (const auto& hp : parts) {
+    hp.mesh.validate(what + ": part " + part_name(hp.part));
+    if (hp.mesh.uvs.size() != hp.mesh.positions.size())
+      throw Error(what + ": part " + part_name(hp.part) + " has no texture coordinates");
+  }
+  for (const auto& [id, loc] : fdps) {
+    if (!loc.part) continue;
+    const auto& m = part(*loc.part).mesh;
+    if (loc.vertex < 0 || static_cast<size_t>(loc.vertex) >= m.positions.size())
+      throw Error(what + ": FDP " + id + " names vertex " + std::to_string(loc.vertex) + " of part " +
+                  part_name(*loc.part) + ", which has " + std::to_string(m.positions.size()) + " vertices");
+  }
+}
+
+void compute_normals(render::Mesh& mesh, bool weld) {
+  const size_t n = mesh.positions.size();
+  std::vector<glm::vec3> acc(n, glm::vec3(0.0f));
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    const uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
+    const glm::vec3 fn = glm::cross(mesh.positions[b] - mesh.positions[a], mesh.positions[c] - mesh.positions[a]);
+    acc[a] += fn;
+    acc[b] += fn;
+    acc[c] += fn;
+  }
+  if (weld) {
+    // Vertices duplicated for a uv seam share a normal so the seam does not show in shading.
+    struct Key {
+      int64_t x, y, z;
+      bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
+    };
+    struct Hash {
+      size_t operator()(const Key& k) const { return std::hash<int64_t>()(k.x * 73856093 ^ k.y * 19349663 ^ k.z * 83492791); }
+    };
+    std::unordered_map<Key, glm::vec3, Hash> sum;
+    auto key = [&](const glm::vec3& p) {
+      return Key{std::llround(p.x * 1e6), std::llround(p.y * 1e6), std::llround(p.z * 1e6)};
+    };
+    for (size_t i = 0; i < n; ++i) sum[key(mesh.positions[i])] += acc[i];
+    for (size_t i = 0; i < n; ++i) acc[i] = sum[key(mesh.positions[i])];
+  }
+  mesh.normals.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const float l = glm::length(acc[i]);
+    mesh.normals[i] = l > 0 ? acc[i] / l : glm::vec3(0, 0, 1);
+  }
+}
+
+float cylinder_angle_rad(glm::vec3 p) { return std::atan2(p.x, p.z); }
+
+}  // namespace faceover::model
