@@ -281,7 +281,7 @@ class VideoPlate final : public Plate {
       : path_(std::move(path)), colourspace_(std::move(cs)), conformer_(config, colourspace_, working) {
     open();
     if (!capture_.read(pending_) || pending_.empty()) {
-      throw Error("plate '" + path_ + "': OpenCV opened it as a video but decoded no frame");
+      throw Error("plate '" + path_ + "': neither an image nor a video OpenCV can decode (it opened as a video but no frame decoded)");
     }
     width_ = pending_.cols;
     height_ = pending_.rows;

@@ -1,0 +1,67 @@
+#include "faceover/host/clock.h"
+
+#include <gtest/gtest.h>
+
+using faceover::FrameRate;
+using faceover::Timecode;
+using faceover::host::Clock;
+
+namespace {
+std::string tc_text(const VspTick& t) { return Timecode::from_vsp(t.timecode).to_string(); }
+}  // namespace
+
+TEST(Clock, TicksCountUpFromTheStartTimecode) {
+  Clock clock(Timecode::parse("10:00:00:23", FrameRate::parse("25")), false);
+  const VspTick a = clock.next();
+  const VspTick b = clock.next();
+  const VspTick c = clock.next();
+  EXPECT_EQ(a.struct_size, sizeof(VspTick));
+  EXPECT_EQ(a.tick_index, 0u);
+  EXPECT_EQ(c.tick_index, 2u);
+  EXPECT_EQ(tc_text(a), "10:00:00:23");
+  EXPECT_EQ(tc_text(b), "10:00:00:24");
+  EXPECT_EQ(tc_text(c), "10:00:01:00");
+  EXPECT_EQ(a.timecode.rate_num, 25u);
+  EXPECT_LE(a.host_time_ns, b.host_time_ns);
+  EXPECT_LE(b.host_time_ns, c.host_time_ns);
+}
+
+TEST(Clock, DropFrameSkipsLabelsAtTheMinute) {
+  Clock clock(Timecode::parse("00:00:59;28", FrameRate::parse("29.97df")), false);
+  const char* expected[] = {"00:00:59;28", "00:00:59;29", "00:01:00;02", "00:01:00;03"};
+  for (const char* e : expected) {
+    const VspTick t = clock.next();
+    EXPECT_EQ(tc_text(t), e);
+    EXPECT_EQ(t.timecode.drop_frame, 1);
+    EXPECT_EQ(t.timecode.rate_num, 30000u);
+    EXPECT_EQ(t.timecode.rate_den, 1001u);
+  }
+  // ...but not at a tenth minute.
+  Clock tenth(Timecode::parse("00:09:59;29", FrameRate::parse("29.97df")), false);
+  tenth.next();
+  EXPECT_EQ(tc_text(tenth.next()), "00:10:00;00");
+}
+
+TEST(Clock, WrapsAtMidnight) {
+  Clock clock(Timecode::parse("23:59:59:24", FrameRate::parse("25")), false);
+  clock.next();
+  EXPECT_EQ(tc_text(clock.next()), "00:00:00:00");
+}
+
+TEST(Clock, OffsetsAreExactRationals) {
+  Clock ntsc(Timecode::parse("00:00:00;00", FrameRate::parse("29.97df")), false);
+  EXPECT_EQ(ntsc.offset_ns(30000), 1001ull * 1'000'000'000ull);  // 30000 frames = 1001 s exactly
+  EXPECT_EQ(ntsc.offset_ns(1), 33'366'666u);                      // 1001/30000 s, truncated
+  Clock pal(Timecode::parse("00:00:00:00", FrameRate::parse("25")), false);
+  EXPECT_EQ(pal.offset_ns(25 * 3600), 3600ull * 1'000'000'000ull);
+}
+
+TEST(Clock, RealtimeNeverIssuesATickEarly) {
+  Clock clock(Timecode::parse("00:00:00:00", FrameRate::parse("60")), true);
+  const VspTick first = clock.next();
+  const VspTick t1 = clock.next();
+  const VspTick t2 = clock.next();
+  // Lower bounds only (the due times), no upper bound: not a speed assertion.
+  EXPECT_GE(t1.host_time_ns - first.host_time_ns + 1'000'000u, clock.offset_ns(1));
+  EXPECT_GE(t2.host_time_ns - first.host_time_ns + 1'000'000u, clock.offset_ns(2));
+}

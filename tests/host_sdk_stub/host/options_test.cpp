@@ -1,0 +1,77 @@
+#include "faceover/host/options.h"
+
+#include <gtest/gtest.h>
+
+#include "faceover/support/error.h"
+
+using namespace faceover;
+using namespace faceover::host;
+
+namespace {
+std::string error_of(const std::vector<std::string>& args) {
+  try {
+    parse_host_options(args);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+}  // namespace
+
+TEST(Options, Defaults) {
+  const HostOptions o = parse_host_options({"--plugin", "p.so"});
+  EXPECT_EQ(o.plugin_path, "p.so");
+  EXPECT_EQ(o.rate, FrameRate::parse("25"));
+  EXPECT_EQ(o.start.to_string(), "00:00:00:00");
+  EXPECT_EQ(o.frames, 25u);  // one second
+  EXPECT_FALSE(o.realtime);
+  EXPECT_FALSE(o.plate.has_value());
+  EXPECT_FALSE(o.out_dir.has_value());
+  EXPECT_EQ(o.log_level, LogLevel::info);
+}
+
+TEST(Options, EveryFlag) {
+  const HostOptions o = parse_host_options(
+      {"--plugin", "p.so", "--param", "a=1", "--param", "b=x", "--fps", "29.97df", "--timecode", "01:00:00;00",
+       "--frames", "7", "--realtime", "--plate", "bg.png", "--plate-colourspace", "rec709_camera", "--width", "640",
+       "--height", "360", "--ocio-config", "c.ocio", "--working-space", "acescg", "--display", "HD-SDI Rec.709",
+       "--view", "Rec.1886", "--out", "o", "--preview", "p.mp4", "--log-level", "debug", "--list-params"});
+  EXPECT_EQ(o.params, (std::vector<std::string>{"a=1", "b=x"}));
+  EXPECT_TRUE(o.rate.drop_frame);
+  EXPECT_EQ(o.start.to_string(), "01:00:00;00");
+  EXPECT_EQ(o.frames, 7u);
+  EXPECT_TRUE(o.realtime);
+  EXPECT_EQ(*o.plate, "bg.png");
+  EXPECT_EQ(*o.plate_colourspace, "rec709_camera");
+  EXPECT_EQ(*o.width_px, 640);
+  EXPECT_EQ(*o.height_px, 360);
+  EXPECT_EQ(*o.ocio_config, "c.ocio");
+  EXPECT_EQ(*o.working_space, "acescg");
+  EXPECT_EQ(*o.display, "HD-SDI Rec.709");
+  EXPECT_EQ(*o.view, "Rec.1886");
+  EXPECT_EQ(*o.out_dir, "o");
+  EXPECT_EQ(*o.preview_path, "p.mp4");
+  EXPECT_EQ(o.log_level, LogLevel::debug);
+  EXPECT_TRUE(o.list_params);
+  EXPECT_EQ(parse_host_options({"--plugin", "p", "--fps", "59.94df"}).frames, 60u);
+}
+
+TEST(Options, UsageErrorsNameTheFlag) {
+  EXPECT_NE(error_of({"--plugin", "p", "--bogus"}).find("unknown option '--bogus'"), std::string::npos);
+  EXPECT_NE(error_of({"--fps", "25"}).find("--plugin PATH is required"), std::string::npos);
+  EXPECT_NE(error_of({"--plugin"}).find("--plugin: missing value"), std::string::npos);
+  EXPECT_NE(error_of({"--plugin", "p", "--fps", "26"}).find("--fps '26'"), std::string::npos);
+  EXPECT_NE(error_of({"--plugin", "p", "--frames", "0"}).find("--frames '0'"), std::string::npos);
+  EXPECT_NE(error_of({"--plugin", "p", "--frames", "1x"}).find("--frames '1x'"), std::string::npos);
+  EXPECT_NE(error_of({"--plugin", "p", "--width", "64"}).find("--width and --height go together"), std::string::npos);
+  EXPECT_NE(error_of({"--plugin", "p", "--log-level", "loud"}).find("--log-level 'loud'"), std::string::npos);
+  // A dropped drop-frame label does not exist.
+  const std::string dropped = error_of({"--plugin", "p", "--fps", "29.97df", "--timecode", "00:01:00;00"});
+  EXPECT_NE(dropped.find("--timecode '00:01:00;00' at 29.97 DF"), std::string::npos) << dropped;
+  EXPECT_NE(error_of({"--plugin", "p", "--timecode", "25:00:00:00"}).find("--timecode"), std::string::npos);
+}
+
+TEST(Options, HelpNeedsNoPlugin) {
+  EXPECT_TRUE(parse_host_options({"--help"}).help);
+  EXPECT_NE(vshost_usage().find("--list-params"), std::string::npos);
+}
