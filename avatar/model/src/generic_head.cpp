@@ -290,7 +290,7 @@ SkinBuild build_skin(int cols) {
 // head) whose front edge is sunk into the side of the head.
 void add_ear(SkinBuild& b, bool left) {
   render::Mesh& m = b.mesh;
-  const int rings = 10, segs = 36;
+  constexpr int rings = 10, segs = 36;
   const float tilt = 0.26f, flare = 0.50f;  // back tilt, rotation out from the head (rad)
   const glm::vec3 up = glm::normalize(glm::vec3(0, std::cos(tilt), -std::sin(tilt)));
   glm::vec3 fwd = glm::vec3(std::sin(flare), 0, std::cos(flare));  // right ear: +x is into the head
@@ -314,9 +314,15 @@ void add_ear(SkinBuild& b, bool left) {
   };
   auto height_back = [](float, float rho) { return -0.0035f - 0.004f * std::sqrt(std::max(0.0f, 1 - rho * rho)); };
   std::vector<std::vector<uint32_t>> front(rings + 1, std::vector<uint32_t>(segs)), back = front;
+  auto ring_rho = [](int k) { return k == 0 ? 0.06f : static_cast<float>(k) / rings; };
+  // The centres of the two shells (fans close the innermost rings).
+  const uint32_t front_c = static_cast<uint32_t>(m.positions.size());
+  m.positions.push_back(base + outline(0, 0).x * fwd + height_front(0, 0) * out);
+  const uint32_t back_c = static_cast<uint32_t>(m.positions.size());
+  m.positions.push_back(base + outline(0, 0).x * fwd + height_back(0, 0) * out);
   for (int k = 0; k <= rings; ++k)
     for (int s = 0; s < segs; ++s) {
-      const float phi = 2 * kPi * s / segs, rho = static_cast<float>(k) / rings;
+      const float phi = 2 * kPi * s / segs, rho = ring_rho(k);
       const glm::vec2 ab = outline(phi, rho);
       const glm::vec3 p0 = base + ab.x * fwd + ab.y * up;
       front[k][s] = static_cast<uint32_t>(m.positions.size());
@@ -328,7 +334,7 @@ void add_ear(SkinBuild& b, bool left) {
         m.positions.push_back(p0 + height_back(phi, rho) * out);
       }
     }
-  const size_t mid_index = m.indices.size();
+  for (int s = 0; s < segs; ++s) add_tri(m, front_c, front[0][s], front[0][(s + 1) % segs]);
   for (int k = 0; k < rings; ++k)
     for (int s = 0; s < segs; ++s) {
       const int s1 = (s + 1) % segs;
@@ -336,13 +342,13 @@ void add_ear(SkinBuild& b, bool left) {
       add_tri(m, front[k][s], front[k + 1][s1], front[k][s1]);
     }
   const size_t back_index = m.indices.size();
+  for (int s = 0; s < segs; ++s) add_tri(m, back_c, back[0][(s + 1) % segs], back[0][s]);
   for (int k = 0; k < rings; ++k)
     for (int s = 0; s < segs; ++s) {
       const int s1 = (s + 1) % segs;
       add_tri(m, back[k][s], back[k + 1][s1], back[k + 1][s]);
       add_tri(m, back[k][s], back[k][s1], back[k + 1][s1]);
     }
-  (void)mid_index;
   // Orient each shell separately: outer faces out, inner faces toward the head.
   {
     render::Mesh tmp;
@@ -360,9 +366,14 @@ void add_ear(SkinBuild& b, bool left) {
   // UVs: each ear has an island above the head (outer face left half, inner right half).
   const float u0 = left ? 0.01f : 0.22f, v0 = kHeadV1 + 0.015f, w = 0.20f, h = 0.17f;
   m.uvs.resize(m.positions.size());
+  {
+    const glm::vec2 q(0.5f + outline(0, 0).x / 0.04f, 0.5f);
+    m.uvs[front_c] = {u0 + 0.5f * w * q.x, v0 + h * q.y};
+    m.uvs[back_c] = {u0 + 0.5f * w + 0.5f * w * q.x, v0 + h * q.y};
+  }
   for (int k = 0; k <= rings; ++k)
     for (int s = 0; s < segs; ++s) {
-      const float phi = 2 * kPi * s / segs, rho = static_cast<float>(k) / rings;
+      const float phi = 2 * kPi * s / segs, rho = ring_rho(k);
       const glm::vec2 ab = outline(phi, rho);
       const glm::vec2 q(0.5f + ab.x / 0.04f, 0.5f + ab.y / 0.075f);  // [0,1]^2 over the ear
       m.uvs[front[k][s]] = {u0 + 0.5f * w * q.x, v0 + h * q.y};
@@ -374,6 +385,38 @@ void add_ear(SkinBuild& b, bool left) {
   }
   b.is_rim.resize(m.positions.size(), 0);
   b.is_face_grid.resize(m.positions.size(), 0);
+}
+
+// Drops the vertices no triangle uses (inside the eye openings): mesh files keep only
+// referenced vertices, and the FDP map must index what is stored.
+constexpr uint32_t kGone = 0xffffffffu;
+void compact(SkinBuild& b) {
+  render::Mesh& m = b.mesh;
+  std::vector<uint8_t> used(m.positions.size(), 0);
+  for (uint32_t i : m.indices) used[i] = 1;
+  std::vector<uint32_t> remap(m.positions.size(), kGone);
+  uint32_t n = 0;
+  for (size_t v = 0; v < m.positions.size(); ++v)
+    if (used[v]) remap[v] = n++;
+  auto keep = [&](auto& vec) {
+    using T = typename std::decay_t<decltype(vec)>::value_type;
+    std::vector<T> out;
+    out.reserve(n);
+    for (size_t v = 0; v < vec.size(); ++v)
+      if (used[v]) out.push_back(vec[v]);
+    vec = std::move(out);
+  };
+  keep(m.positions);
+  if (!m.uvs.empty()) keep(m.uvs);
+  keep(b.is_rim);
+  keep(b.is_face_grid);
+  for (uint32_t& i : m.indices) i = remap[i];
+  for (auto& row : b.grid)
+    for (uint32_t& v : row) v = remap[v];
+  for (auto& [j, v] : b.lower_lip) v = remap[v];
+  b.pole = remap[b.pole];
+  for (auto& ear : b.ears)
+    for (uint32_t& v : ear.rim) v = remap[v];
 }
 
 render::Mesh make_eyeball(float cx, float cz, std::vector<float>* angle_from_front) {
@@ -596,6 +639,7 @@ Head generate_generic_head(const GenericHeadOptions& options) {
   SkinBuild sb = build_skin(options.columns);
   add_ear(sb, true);
   add_ear(sb, false);
+  compact(sb);
   render::Mesh& skin = sb.mesh;
   // Cylindrical unwrap of the head grid.
   const float y_min = kYBottom, y_max = kYDome + kDomeH;
@@ -604,6 +648,7 @@ Head generate_generic_head(const GenericHeadOptions& options) {
   for (size_t r = 0; r < sb.grid.size(); ++r)
     for (int j = 0; j <= sb.cols; ++j) {
       const uint32_t v = sb.grid[r][j];
+      if (v == kGone) continue;
       float u = 0.5f + cylinder_angle_rad(skin.positions[v]) / (2 * kPi);
       if (j == 0) u = 0.0f;
       if (j == sb.cols) u = 1.0f;

@@ -79,12 +79,25 @@ void compute_normals(render::Mesh& mesh, bool weld) {
     struct Hash {
       size_t operator()(const Key& k) const { return std::hash<int64_t>()(k.x * 73856093 ^ k.y * 19349663 ^ k.z * 83492791); }
     };
-    std::unordered_map<Key, glm::vec3, Hash> sum;
+    // Only texture seams are welded: vertices at one position whose uvs all differ.
+    // Vertices sharing position AND uv (the upper and lower lip on the open mouth
+    // line) keep their own normals, which also keeps them distinct in mesh files.
+    std::unordered_map<Key, std::vector<uint32_t>, Hash> groups;
     auto key = [&](const glm::vec3& p) {
       return Key{std::llround(p.x * 1e6), std::llround(p.y * 1e6), std::llround(p.z * 1e6)};
     };
-    for (size_t i = 0; i < n; ++i) sum[key(mesh.positions[i])] += acc[i];
-    for (size_t i = 0; i < n; ++i) acc[i] = sum[key(mesh.positions[i])];
+    for (size_t i = 0; i < n; ++i) groups[key(mesh.positions[i])].push_back(static_cast<uint32_t>(i));
+    for (const auto& [k, members] : groups) {
+      if (members.size() < 2) continue;
+      bool seam = true;
+      for (size_t a = 0; a < members.size() && seam; ++a)
+        for (size_t b = a + 1; b < members.size() && seam; ++b)
+          if (!mesh.uvs.empty() && glm::all(glm::equal(mesh.uvs[members[a]], mesh.uvs[members[b]]))) seam = false;
+      if (!seam) continue;
+      glm::vec3 sum(0.0f);
+      for (uint32_t i : members) sum += acc[i];
+      for (uint32_t i : members) acc[i] = sum;
+    }
   }
   mesh.normals.resize(n);
   for (size_t i = 0; i < n; ++i) {

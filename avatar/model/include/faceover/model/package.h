@@ -1,0 +1,54 @@
+// faceover/model/package.h — the avatar package: what `faceover-avatar build` writes
+// and what the plugin loads.
+//
+// A package is a folder:
+//   manifest.json   {"format": "faceover-avatar", "version": 1, "name", "units": "metres",
+//                    "axes", "mesh": {"file": "head.glb", "parts": [{"name", "vertices",
+//                    "triangles"}, ...]}, "texture": {"file": "texture.exr",
+//                    "colour_space": <OCIO name>, "uv_origin": "bottom-left"},
+//                    "fdp_map": "fdps.json", "neck_ring": [[x,y,z] x4],
+//                    "unwrap": {"y_min", "y_max"}, "puppetry": null | "<file>"}
+//   head.glb        glTF 2.0 binary written and read by assimp: one mesh per part in
+//                   manifest order, positions (m), normals, one uv set, triangles
+//   texture.exr     RGBA half, ZIP, scene-linear (the manifest's colour space)
+//   fdps.json       {"format": "faceover-fdp-map", "version": 1, "fdps": {"3.7":
+//                    {"part": "skin", "vertex": 1234, "position": [x,y,z]}, ...}}
+//                   (7.1 and 11.5 are free points: "part": null, "vertex": -1)
+// "puppetry" is reserved for the puppetry data (another module adds the file and
+// sets the key; the loader keeps the name and does not read it).
+// Every file is written atomically, the manifest last, so a folder with a manifest
+// is complete.
+//
+// Threading: free functions, no shared state. Errors: faceover::Error naming the
+// file (and field) at fault.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "faceover/model/head.h"
+
+namespace faceover::model {
+
+struct PackageInfo {
+  std::string name = "avatar";
+  std::string texture_colour_space = "lin_rec709";  ///< the working space the texture is in
+};
+
+struct AvatarPackage {
+  std::filesystem::path dir;
+  PackageInfo info;
+  Head head;
+  std::optional<std::string> puppetry_file;  ///< relative to dir, when present
+};
+
+/// Writes `head` as a package into `dir` (created if needed; existing package
+/// files are replaced).
+void write_package(const std::filesystem::path& dir, const Head& head, const PackageInfo& info);
+
+/// Loads and validates a package: manifest fields, mesh part counts against the
+/// manifest, texture, FDP map (all 84 FDPs, vertices in range).
+AvatarPackage load_package(const std::filesystem::path& dir);
+
+}  // namespace faceover::model

@@ -1,0 +1,229 @@
+// Avatar packages: manifest JSON, glTF 2.0 mesh through assimp, EXR texture, FDP map.
+#include "faceover/model/package.h"
+
+#include <fstream>
+#include <sstream>
+
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
+#include <assimp/scene.h>
+#include <nlohmann/json.hpp>
+
+#include "faceover/model/texture.h"
+#include "faceover/mpeg4/fdp.h"
+#include "faceover/support/atomic_file.h"
+#include "faceover/support/error.h"
+
+namespace faceover::model {
+namespace {
+
+constexpr const char* kMesh = "head.glb";
+constexpr const char* kTexture = "texture.exr";
+constexpr const char* kFdps = "fdps.json";
+constexpr const char* kManifest = "manifest.json";
+
+nlohmann::json vec(glm::vec3 v) { return {v.x, v.y, v.z}; }
+
+glm::vec3 read_vec(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() || !j[2].is_number())
+    throw Error(where + ": must be [x, y, z]");
+  return {j[0].get<float>(), j[1].get<float>(), j[2].get<float>()};
+}
+
+std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw Error(p.string() + ": missing or unreadable");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+nlohmann::json read_json(const std::filesystem::path& p) {
+  try {
+    return nlohmann::json::parse(read_text(p));
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(p.string() + ": not valid JSON: " + e.what());
+  }
+}
+
+std::string export_glb(const Head& head) {
+  auto scene = std::make_unique<aiScene>();
+  scene->mRootNode = new aiNode("avatar");
+  scene->mNumMaterials = 1;
+  scene->mMaterials = new aiMaterial*[1];
+  scene->mMaterials[0] = new aiMaterial();
+  const unsigned n = static_cast<unsigned>(head.parts.size());
+  scene->mNumMeshes = n;
+  scene->mMeshes = new aiMesh*[n];
+  scene->mRootNode->mNumMeshes = n;
+  scene->mRootNode->mMeshes = new unsigned[n];
+  for (unsigned k = 0; k < n; ++k) {
+    const render::Mesh& m = head.parts[k].mesh;
+    auto* am = new aiMesh();
+    scene->mMeshes[k] = am;
+    scene->mRootNode->mMeshes[k] = k;
+    am->mName = aiString(part_name(head.parts[k].part));
+    am->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+    am->mMaterialIndex = 0;
+    am->mNumVertices = static_cast<unsigned>(m.positions.size());
+    am->mVertices = new aiVector3D[am->mNumVertices];
+    am->mNormals = new aiVector3D[am->mNumVertices];
+    am->mTextureCoords[0] = new aiVector3D[am->mNumVertices];
+    am->mNumUVComponents[0] = 2;
+    for (unsigned v = 0; v < am->mNumVertices; ++v) {
+      am->mVertices[v] = aiVector3D(m.positions[v].x, m.positions[v].y, m.positions[v].z);
+      const glm::vec3 nn = m.normals.empty() ? glm::vec3(0, 0, 1) : m.normals[v];
+      am->mNormals[v] = aiVector3D(nn.x, nn.y, nn.z);
+      am->mTextureCoords[0][v] = aiVector3D(m.uvs[v].x, m.uvs[v].y, 0);
+    }
+    am->mNumFaces = static_cast<unsigned>(m.indices.size() / 3);
+    am->mFaces = new aiFace[am->mNumFaces];
+    for (unsigned f = 0; f < am->mNumFaces; ++f) {
+      am->mFaces[f].mNumIndices = 3;
+      am->mFaces[f].mIndices = new unsigned[3]{m.indices[f * 3], m.indices[f * 3 + 1], m.indices[f * 3 + 2]};
+    }
+  }
+  Assimp::Exporter exporter;
+  const aiExportDataBlob* blob = exporter.ExportToBlob(scene.get(), "glb2");
+  if (!blob) throw Error(std::string("assimp could not export glTF 2.0: ") + exporter.GetErrorString());
+  return std::string(static_cast<const char*>(blob->data), blob->size);
+}
+
+}  // namespace
+
+void write_package(const std::filesystem::path& dir, const Head& head, const PackageInfo& info) {
+  head.validate("package " + dir.string());
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error(dir.string() + ": cannot create the package folder: " + ec.message());
+  write_file_atomic(dir / kMesh, export_glb(head));
+  write_exr(dir / kTexture, head.texture, info.texture_colour_space);
+  nlohmann::json fd;
+  fd["format"] = "faceover-fdp-map";
+  fd["version"] = 1;
+  nlohmann::json fdps = nlohmann::json::object();
+  for (const auto& [id, loc] : head.fdps) {
+    nlohmann::json e;
+    e["part"] = loc.part ? nlohmann::json(part_name(*loc.part)) : nlohmann::json(nullptr);
+    e["vertex"] = loc.vertex;
+    e["position"] = vec(loc.position);
+    fdps[id] = e;
+  }
+  fd["fdps"] = fdps;
+  write_file_atomic(dir / kFdps, fd.dump(1) + "\n");
+  nlohmann::json m;
+  m["format"] = "faceover-avatar";
+  m["version"] = 1;
+  m["name"] = info.name;
+  m["units"] = "metres";
+  m["axes"] = "MPEG-4: +x the face's left, +y up, +z out of the face";
+  nlohmann::json parts = nlohmann::json::array();
+  for (const auto& hp : head.parts)
+    parts.push_back({{"name", part_name(hp.part)}, {"vertices", hp.mesh.positions.size()}, {"triangles", hp.mesh.indices.size() / 3}});
+  m["mesh"] = {{"file", kMesh}, {"parts", parts}};
+  m["texture"] = {{"file", kTexture}, {"colour_space", info.texture_colour_space}, {"uv_origin", "bottom-left"}};
+  m["fdp_map"] = kFdps;
+  m["neck_ring"] = nlohmann::json::array();
+  for (const auto& p : head.neck_ring) m["neck_ring"].push_back(vec(p));
+  m["unwrap"] = {{"y_min", head.y_min}, {"y_max", head.y_max}};
+  m["puppetry"] = nullptr;
+  write_file_atomic(dir / kManifest, m.dump(2) + "\n");
+}
+
+AvatarPackage load_package(const std::filesystem::path& dir) {
+  const auto mpath = dir / kManifest;
+  if (!std::filesystem::is_directory(dir)) throw Error(dir.string() + ": not a folder (an avatar package is a folder)");
+  const nlohmann::json m = read_json(mpath);
+  const std::string ms = mpath.string();
+  auto field = [&](const nlohmann::json& j, const char* key, const std::string& where) -> const nlohmann::json& {
+    if (!j.is_object() || !j.contains(key)) throw Error(ms + ": missing field " + where + key);
+    return j[key];
+  };
+  if (field(m, "format", "") != "faceover-avatar") throw Error(ms + ": format must be \"faceover-avatar\"");
+  if (field(m, "version", "") != 1) throw Error(ms + ": unsupported version (this build reads version 1)");
+  AvatarPackage pkg;
+  pkg.dir = dir;
+  pkg.info.name = m.value("name", std::string("avatar"));
+  const auto& mesh = field(m, "mesh", "");
+  const auto& tex = field(m, "texture", "");
+  pkg.info.texture_colour_space = field(tex, "colour_space", "texture.").get<std::string>();
+  if (m.contains("puppetry") && m["puppetry"].is_string()) pkg.puppetry_file = m["puppetry"].get<std::string>();
+
+  // Mesh.
+  const auto mesh_path = dir / field(mesh, "file", "mesh.").get<std::string>();
+  const auto& parts = field(mesh, "parts", "mesh.");
+  if (!parts.is_array() || parts.empty()) throw Error(ms + ": mesh.parts must be a non-empty array");
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(mesh_path.string(), 0);
+  if (!scene) throw Error(mesh_path.string() + ": cannot read the mesh: " + importer.GetErrorString());
+  if (scene->mNumMeshes != parts.size())
+    throw Error(mesh_path.string() + ": has " + std::to_string(scene->mNumMeshes) + " meshes, the manifest lists " +
+                std::to_string(parts.size()) + " parts");
+  Head& head = pkg.head;
+  for (unsigned k = 0; k < scene->mNumMeshes; ++k) {
+    const aiMesh* am = scene->mMeshes[k];
+    const std::string pname = field(parts[k], "name", "mesh.parts[].").get<std::string>();
+    HeadPart hp;
+    try {
+      hp.part = part_from_name(pname);
+    } catch (const Error& e) {
+      throw Error(ms + ": mesh.parts[" + std::to_string(k) + "]: " + e.what());
+    }
+    const size_t nv = field(parts[k], "vertices", "mesh.parts[].").get<size_t>();
+    const size_t nt = field(parts[k], "triangles", "mesh.parts[].").get<size_t>();
+    if (am->mNumVertices != nv || am->mNumFaces != nt)
+      throw Error(mesh_path.string() + ": mesh " + std::to_string(k) + " (" + pname + ") has " +
+                  std::to_string(am->mNumVertices) + " vertices / " + std::to_string(am->mNumFaces) +
+                  " triangles, the manifest says " + std::to_string(nv) + " / " + std::to_string(nt));
+    if (!am->HasNormals() || !am->HasTextureCoords(0))
+      throw Error(mesh_path.string() + ": mesh " + pname + " lacks normals or texture coordinates");
+    render::Mesh& rm = hp.mesh;
+    for (unsigned v = 0; v < am->mNumVertices; ++v) {
+      rm.positions.push_back({am->mVertices[v].x, am->mVertices[v].y, am->mVertices[v].z});
+      rm.normals.push_back({am->mNormals[v].x, am->mNormals[v].y, am->mNormals[v].z});
+      rm.uvs.push_back({am->mTextureCoords[0][v].x, am->mTextureCoords[0][v].y});
+    }
+    for (unsigned f = 0; f < am->mNumFaces; ++f) {
+      if (am->mFaces[f].mNumIndices != 3) throw Error(mesh_path.string() + ": mesh " + pname + " has a non-triangle face");
+      for (int c = 0; c < 3; ++c) rm.indices.push_back(am->mFaces[f].mIndices[c]);
+    }
+    head.parts.push_back(std::move(hp));
+  }
+  // Texture.
+  const auto tex_path = dir / field(tex, "file", "texture.").get<std::string>();
+  head.texture = read_exr(tex_path);
+  // Neck ring and unwrap.
+  const auto& ring = field(m, "neck_ring", "");
+  if (!ring.is_array() || ring.size() != 4) throw Error(ms + ": neck_ring must hold 4 points");
+  for (size_t i = 0; i < 4; ++i) head.neck_ring[i] = read_vec(ring[i], ms + ": neck_ring[" + std::to_string(i) + "]");
+  const auto& unwrap = field(m, "unwrap", "");
+  head.y_min = field(unwrap, "y_min", "unwrap.").get<float>();
+  head.y_max = field(unwrap, "y_max", "unwrap.").get<float>();
+  // FDP map.
+  const auto fpath = dir / field(m, "fdp_map", "").get<std::string>();
+  const nlohmann::json fj = read_json(fpath);
+  const std::string fs = fpath.string();
+  if (!fj.is_object() || fj.value("format", std::string()) != "faceover-fdp-map")
+    throw Error(fs + ": format must be \"faceover-fdp-map\"");
+  if (!fj.contains("fdps") || !fj["fdps"].is_object()) throw Error(fs + ": missing the \"fdps\" object");
+  for (const auto& [id, e] : fj["fdps"].items()) {
+    if (!mpeg4::find_fdp(id)) throw Error(fs + ": \"" + id + "\" is not an MPEG-4 FDP id");
+    FdpLocation loc;
+    if (!e.is_object() || !e.contains("vertex") || !e.contains("position") || !e.contains("part"))
+      throw Error(fs + ": FDP " + id + " needs part, vertex and position");
+    if (!e["part"].is_null()) loc.part = part_from_name(e["part"].get<std::string>());
+    loc.vertex = e["vertex"].get<int32_t>();
+    loc.position = read_vec(e["position"], fs + ": FDP " + id + ".position");
+    head.fdps[id] = loc;
+  }
+  for (const auto& row : mpeg4::fdp_table())
+    if (!head.fdps.count(row.id.to_string())) throw Error(fs + ": FDP " + row.id.to_string() + " is missing");
+  try {
+    head.validate(dir.string());
+  } catch (const Error& e) {
+    throw Error(fs + ": " + e.what());
+  }
+  return pkg;
+}
+
+}  // namespace faceover::model

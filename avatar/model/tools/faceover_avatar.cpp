@@ -1,0 +1,152 @@
+// faceover-avatar — builds avatar packages from two photos (paper §2), previews them,
+// and writes the embedded default avatar.
+//
+//   faceover-avatar build --front front.jpg --side side.jpg --markup markup.json --out avatar/
+//                         [--name NAME] [--ocio-config FILE]
+//   faceover-avatar preview avatar/ --png out.png [--views 8] [--columns 4] [--tile 320]
+//                         [--ocio-config FILE]
+//   faceover-avatar default --out dir/
+//
+// Exit status: 0 success, 1 runtime failure, 2 usage error. Errors go to stderr.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "faceover/colour/colour.h"
+#include "faceover/model/build.h"
+#include "faceover/model/package.h"
+#include "faceover/model/view.h"
+#include "faceover/support/error.h"
+
+namespace {
+
+struct Usage : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+const char* kUsage =
+    "usage:\n"
+    "  faceover-avatar build --front FRONT --side SIDE --markup MARKUP.json --out DIR [--name NAME] [--ocio-config FILE]\n"
+    "  faceover-avatar preview DIR --png OUT.png [--views N] [--columns N] [--tile PX] [--ocio-config FILE]\n"
+    "  faceover-avatar default --out DIR\n";
+
+struct Args {
+  std::vector<std::string> positional;
+  std::map<std::string, std::string> flags;
+};
+
+Args parse(int argc, char** argv, const std::vector<std::string>& known) {
+  Args a;
+  for (int i = 2; i < argc; ++i) {
+    std::string s = argv[i];
+    if (s.rfind("--", 0) == 0) {
+      if (std::find(known.begin(), known.end(), s) == known.end()) throw Usage("unknown flag " + s);
+      if (i + 1 >= argc) throw Usage(s + " needs a value");
+      a.flags[s] = argv[++i];
+    } else {
+      a.positional.push_back(s);
+    }
+  }
+  return a;
+}
+
+std::string need(const Args& a, const std::string& flag) {
+  auto it = a.flags.find(flag);
+  if (it == a.flags.end()) throw Usage("missing " + flag);
+  return it->second;
+}
+
+int to_int(const Args& a, const std::string& flag, int fallback, int lo, int hi) {
+  auto it = a.flags.find(flag);
+  if (it == a.flags.end()) return fallback;
+  try {
+    size_t pos = 0;
+    const int v = std::stoi(it->second, &pos);
+    if (pos != it->second.size() || v < lo || v > hi) throw std::invalid_argument("range");
+    return v;
+  } catch (const std::exception&) {
+    throw Usage(flag + " must be an integer in " + std::to_string(lo) + ".." + std::to_string(hi));
+  }
+}
+
+std::optional<std::string> opt(const Args& a, const std::string& flag) {
+  auto it = a.flags.find(flag);
+  if (it == a.flags.end()) return std::nullopt;
+  return it->second;
+}
+
+int cmd_build(int argc, char** argv) {
+  const Args a = parse(argc, argv, {"--front", "--side", "--markup", "--out", "--name", "--ocio-config"});
+  if (!a.positional.empty()) throw Usage("unexpected argument " + a.positional.front());
+  faceover::model::BuildFiles f;
+  f.front = need(a, "--front");
+  f.side = need(a, "--side");
+  f.markup = need(a, "--markup");
+  f.out_dir = need(a, "--out");
+  f.ocio_config = opt(a, "--ocio-config");
+  if (auto n = opt(a, "--name")) f.name = *n;
+  const auto t0 = std::chrono::steady_clock::now();
+  faceover::model::build_avatar_package(f, {}, [&](const std::string& line) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::fprintf(stdout, "[%6.2f s] %s\n", s, line.c_str());
+    std::fflush(stdout);
+  });
+  return 0;
+}
+
+int cmd_preview(int argc, char** argv) {
+  const Args a = parse(argc, argv, {"--png", "--views", "--columns", "--tile", "--ocio-config"});
+  if (a.positional.size() != 1) throw Usage("preview takes one package folder");
+  const std::string png = need(a, "--png");
+  const int views = to_int(a, "--views", 8, 1, 64), columns = to_int(a, "--columns", 4, 1, 64),
+            tile = to_int(a, "--tile", 320, 32, 2048);
+  const auto cfg = faceover::colour::ColourConfig::resolve(opt(a, "--ocio-config"));
+  const auto pkg = faceover::model::load_package(a.positional.front());
+  const auto sheet = faceover::model::turntable(pkg.head, tile, views, columns);
+  const std::string display = cfg.default_display();
+  const auto to_display = cfg.display_view(pkg.info.texture_colour_space, display, cfg.default_view(display));
+  faceover::render::write_png(png, sheet, &to_display, glm::vec4(0.18f, 0.18f, 0.18f, 1.0f));
+  std::fprintf(stdout, "preview: %s (%d views of %s)\n", png.c_str(), views, a.positional.front().c_str());
+  return 0;
+}
+
+int cmd_default(int argc, char** argv) {
+  const Args a = parse(argc, argv, {"--out"});
+  if (!a.positional.empty()) throw Usage("unexpected argument " + a.positional.front());
+  const std::string out = need(a, "--out");
+  const auto head = faceover::model::generate_generic_head();
+  faceover::model::PackageInfo info;
+  info.name = "faceover generic head";
+  info.texture_colour_space = faceover::colour::ColourConfig::load(faceover::colour::kDefaultConfigUri).working_space();
+  faceover::model::write_package(out, head, info);
+  std::fprintf(stdout, "default avatar: %s\n", out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    if (argc < 2) throw Usage("missing command");
+    const std::string cmd = argv[1];
+    if (cmd == "build") return cmd_build(argc, argv);
+    if (cmd == "preview") return cmd_preview(argc, argv);
+    if (cmd == "default") return cmd_default(argc, argv);
+    if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    throw Usage("unknown command " + cmd);
+  } catch (const Usage& e) {
+    std::fprintf(stderr, "faceover-avatar: %s\n%s", e.what(), kUsage);
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "faceover-avatar: %s\n", e.what());
+    return 1;
+  }
+}
