@@ -33,20 +33,26 @@ uint64_t Clock::offset_ns(uint64_t index) const {
 }
 
 VspTick Clock::next() {
-  if (index_ == 0) t0_ns_ = monotonic_now_ns();
+  uint64_t now = monotonic_now_ns();
+  // Tick 0 is stamped with the very reading that defines t0, so every realtime tick
+  // i satisfies host_time_ns(i) >= host_time_ns(0) + offset_ns(i) exactly.
+  if (index_ == 0) t0_ns_ = now;
   if (realtime_) {
     const uint64_t due = t0_ns_ + offset_ns(index_);
-    if (monotonic_now_ns() > due + 1'000'000u) ++late_;  // more than 1 ms late
-    timespec ts{};
-    ts.tv_sec = static_cast<time_t>(due / 1'000'000'000u);
-    ts.tv_nsec = static_cast<long>(due % 1'000'000'000u);
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    if (now > due + 1'000'000u) ++late_;  // more than 1 ms late
+    if (now < due) {
+      timespec ts{};
+      ts.tv_sec = static_cast<time_t>(due / 1'000'000'000u);
+      ts.tv_nsec = static_cast<long>(due % 1'000'000'000u);
+      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+      }
+      now = monotonic_now_ns();
     }
   }
   VspTick tick{};
   tick.struct_size = sizeof(VspTick);
   tick.tick_index = index_;
-  tick.host_time_ns = monotonic_now_ns();
+  tick.host_time_ns = now;
   tick.timecode = timecode_at(index_).to_vsp();
   ++index_;
   return tick;

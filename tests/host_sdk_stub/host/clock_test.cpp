@@ -62,6 +62,6 @@ TEST(Clock, RealtimeNeverIssuesATickEarly) {
   const VspTick t1 = clock.next();
   const VspTick t2 = clock.next();
   // Lower bounds only (the due times), no upper bound: not a speed assertion.
-  EXPECT_GE(t1.host_time_ns - first.host_time_ns + 1'000'000u, clock.offset_ns(1));
-  EXPECT_GE(t2.host_time_ns - first.host_time_ns + 1'000'000u, clock.offset_ns(2));
+  EXPECT_GE(t1.host_time_ns - first.host_time_ns, clock.offset_ns(1));
+  EXPECT_GE(t2.host_time_ns - first.host_time_ns, clock.offset_ns(2));
 }

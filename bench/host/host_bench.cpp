@@ -1,0 +1,149 @@
+// Host-side cost of one 1920x1080 frame, piece by piece and whole (everything vshost
+// does per tick except the plugin's own process()). Run:
+//   build/bin/bench_host --benchmark_min_time=2
+// and compare each row with the 40 ms budget of a 25 fps tick (docs/performance/host.md).
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "faceover/colour/colour.h"
+#include "faceover/host/composite.h"
+#include "faceover/host/exr_output.h"
+#include "faceover/host/image.h"
+#include "faceover/host/sidecar.h"
+
+using namespace faceover;
+using namespace faceover::host;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kW = 1920;
+constexpr int kH = 1080;
+
+const colour::ColourConfig& config() {
+  static const colour::ColourConfig c = colour::ColourConfig::load(colour::kDefaultConfigUri);
+  return c;
+}
+
+// A layer like the avatar's: a transparent frame with an opaque, soft-edged disc.
+ImageRGBA make_layer() {
+  ImageRGBA l(kW, kH);
+  for (int y = 0; y < kH; ++y) {
+    for (int x = 0; x < kW; ++x) {
+      const float dx = static_cast<float>(x - kW / 2) / 300.0f;
+      const float dy = static_cast<float>(y - kH / 2) / 300.0f;
+      const float a = std::clamp(1.5f - (dx * dx + dy * dy), 0.0f, 1.0f);
+      float* p = l.at(x, y);
+      p[0] = 0.6f * a;
+      p[1] = 0.4f * a;
+      p[2] = 0.3f * a;
+      p[3] = a;
+    }
+  }
+  return l;
+}
+
+FrameRecord make_record() {
+  FrameRecord r;
+  r.timecode = Timecode::parse("10:00:00:00", FrameRate::parse("25"));
+  r.face.struct_size = sizeof(VspFaceFrame);
+  r.face.timecode = r.timecode.to_vsp();
+  r.face.tracked = 1;
+  r.face.fap_mask[0] = ~0ull;
+  r.face.fap_mask[1] = 0xF;
+  r.layer_composited = true;
+  return r;
+}
+
+fs::path scratch() {
+  const fs::path d = fs::temp_directory_path() / ("bench_host_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+void BM_Composite(benchmark::State& state) {
+  const ImageRGBA layer = make_layer();
+  const ImageRGBA plate(kW, kH, 0.18f, 0.18f, 0.18f, 1.0f);
+  ImageRGBA out(kW, kH);
+  for (auto _ : state) {
+    composite_over(layer, plate, out);
+    benchmark::DoNotOptimize(out.pixels.data());
+  }
+}
+BENCHMARK(BM_Composite)->Unit(benchmark::kMillisecond);
+
+void BM_OcioPlateToWorking(benchmark::State& state) {
+  const colour::Processor p = config().processor("srgb_texture", "lin_rec709");
+  ImageRGBA img(kW, kH, 0.5f, 0.5f, 0.5f, 1.0f);
+  for (auto _ : state) {
+    p.apply(img.pixels.data(), kW, kH, 4);
+    benchmark::DoNotOptimize(img.pixels.data());
+  }
+}
+BENCHMARK(BM_OcioPlateToWorking)->Unit(benchmark::kMillisecond);
+
+void BM_OcioDisplayView(benchmark::State& state) {
+  const colour::Processor p = config().display_view("lin_rec709", "sRGB Monitor", "sRGB");
+  const ImageRGBA src(kW, kH, 0.18f, 0.18f, 0.18f, 1.0f);
+  ImageRGBA img;
+  for (auto _ : state) {
+    img = src;  // the host converts a copy; the composite stays scene-linear
+    p.apply(img.pixels.data(), kW, kH, 4);
+    benchmark::DoNotOptimize(img.pixels.data());
+  }
+}
+BENCHMARK(BM_OcioDisplayView)->Unit(benchmark::kMillisecond);
+
+void BM_WriteExrTwoParts(benchmark::State& state) {
+  const fs::path d = scratch();
+  const ImageRGBA layer = make_layer();
+  ImageRGBA comp(kW, kH);
+  composite_over(layer, ImageRGBA(kW, kH, 0.18f, 0.18f, 0.18f, 1.0f), comp);
+  const FrameRecord rec = make_record();
+  const auto chroma = chromaticities_for("lin_rec709");
+  for (auto _ : state) write_frame_exr(d / "frame.exr", comp, layer, rec, chroma);
+  state.counters["MB"] = static_cast<double>(fs::file_size(d / "frame.exr")) / 1e6;
+  fs::remove_all(d);
+}
+BENCHMARK(BM_WriteExrTwoParts)->Unit(benchmark::kMillisecond);
+
+void BM_SidecarAppend(benchmark::State& state) {
+  const fs::path d = scratch();
+  FaceSidecar s(d / "faces.jsonl");
+  FrameRecord rec = make_record();
+  for (auto _ : state) {
+    s.append(rec, 123);
+    ++rec.tick_index;
+  }
+  fs::remove_all(d);
+}
+BENCHMARK(BM_SidecarAppend)->Unit(benchmark::kMicrosecond);
+
+// Composite + display/view + EXR pair + sidecar line: the host side of one tick.
+void BM_HostTick(benchmark::State& state) {
+  const fs::path d = scratch();
+  const ImageRGBA layer = make_layer();
+  const ImageRGBA plate(kW, kH, 0.18f, 0.18f, 0.18f, 1.0f);
+  const colour::Processor to_display = config().display_view("lin_rec709", "sRGB Monitor", "sRGB");
+  const auto chroma = chromaticities_for("lin_rec709");
+  FaceSidecar s(d / "faces.jsonl");
+  ImageRGBA comp(kW, kH);
+  ImageRGBA display;
+  FrameRecord rec = make_record();
+  for (auto _ : state) {
+    composite_over(layer, plate, comp);
+    display = comp;
+    to_display.apply(display.pixels.data(), kW, kH, 4);
+    write_frame_exr(d / exr_frame_name(rec.tick_index % 4), comp, layer, rec, chroma);
+    s.append(rec, 0);
+    ++rec.tick_index;
+  }
+  fs::remove_all(d);
+}
+BENCHMARK(BM_HostTick)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

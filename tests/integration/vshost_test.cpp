@@ -1,0 +1,573 @@
+// vshost end to end: the binary is run as a subprocess (its exit status, stderr and
+// files are what an operator sees), with the test plugins from tests/plugins/.
+// Expected pixel values are computed here from the pattern's documented colours,
+// the IEC 61966-2-1 sRGB formula and the premultiplied-over equation, not taken
+// from the host's own code.
+#include <gtest/gtest.h>
+
+#include <OpenEXR/ImfFloatAttribute.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputPart.h>
+#include <OpenEXR/ImfIntAttribute.h>
+#include <OpenEXR/ImfMultiPartInputFile.h>
+#include <OpenEXR/ImfStandardAttributes.h>
+#include <OpenEXR/ImfStringAttribute.h>
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "faceover/colour/colour.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int rc = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+using Env = std::vector<std::pair<std::string, std::optional<std::string>>>;
+
+// Runs `program args...` with $OCIO unset unless `env` sets it.
+Result run_program(const std::string& program, const std::vector<std::string>& args, const Env& env = {}) {
+  const fs::path dir = fs::temp_directory_path();
+  const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(std::rand());
+  const fs::path out_path = dir / ("vshost_it_out_" + tag);
+  const fs::path err_path = dir / ("vshost_it_err_" + tag);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int o = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    const int e = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    ::dup2(o, 1);
+    ::dup2(e, 2);
+    ::unsetenv("OCIO");
+    for (const auto& [k, v] : env) {
+      if (v) {
+        ::setenv(k.c_str(), v->c_str(), 1);
+      } else {
+        ::unsetenv(k.c_str());
+      }
+    }
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(program.c_str()));
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execvp(program.c_str(), argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  Result r;
+  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = slurp(out_path);
+  r.err = slurp(err_path);
+  fs::remove(out_path);
+  fs::remove(err_path);
+  return r;
+}
+
+Result vshost(const std::vector<std::string>& args, const Env& env = {}) { return run_program(VSHOST_PATH, args, env); }
+
+class Scratch {
+ public:
+  explicit Scratch(const std::string& name)
+      : dir_(fs::temp_directory_path() / ("vshost_it_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  ~Scratch() { fs::remove_all(dir_); }
+  [[nodiscard]] const fs::path& dir() const { return dir_; }
+  [[nodiscard]] std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+ private:
+  fs::path dir_;
+};
+
+double srgb_to_linear(double v) { return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4); }
+double linear_to_srgb(double v) { return v <= 0.0031308 ? v * 12.92 : 1.055 * std::pow(v, 1 / 2.4) - 0.055; }
+
+// A uniform 8-bit sRGB plate (BGR order for OpenCV).
+std::string write_plate(const Scratch& s, int w, int h, cv::Scalar bgr) {
+  const std::string p = s.path("plate.png");
+  EXPECT_TRUE(cv::imwrite(p, cv::Mat(h, w, CV_8UC3, bgr)));
+  return p;
+}
+
+struct Part {
+  int width = 0, height = 0;
+  std::vector<float> px;
+  [[nodiscard]] std::array<float, 4> at(int x, int y) const {
+    const size_t i = (static_cast<size_t>(y) * width + x) * 4;
+    return {px[i], px[i + 1], px[i + 2], px[i + 3]};
+  }
+};
+
+Part read_part(const std::string& file_path, const std::string& name) {
+  Imf::MultiPartInputFile file(file_path.c_str());
+  for (int i = 0; i < file.parts(); ++i) {
+    if (file.header(i).name() != name) continue;
+    Imf::InputPart part(file, i);
+    const Imath::Box2i dw = part.header().dataWindow();
+    Part p;
+    p.width = dw.max.x - dw.min.x + 1;
+    p.height = dw.max.y - dw.min.y + 1;
+    p.px.resize(static_cast<size_t>(p.width) * p.height * 4);
+    Imf::FrameBuffer fb;
+    const char* ch[] = {"R", "G", "B", "A"};
+    for (int c = 0; c < 4; ++c) {
+      fb.insert(ch[c], Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(p.px.data() + c), 16, 16 * static_cast<size_t>(p.width)));
+    }
+    part.setFrameBuffer(fb);
+    part.readPixels(dw.min.y, dw.max.y);
+    return p;
+  }
+  ADD_FAILURE() << file_path << " has no part '" << name << "'";
+  return {};
+}
+
+Imf::Header header_of(const std::string& file_path, int part = 0) {
+  Imf::MultiPartInputFile file(file_path.c_str());
+  return file.header(part);
+}
+
+void expect_rgba(const std::array<float, 4>& got, const std::array<double, 4>& want, const std::string& where) {
+  for (int c = 0; c < 4; ++c) {
+    // Half float carries 11 significant bits: relative error <= 2^-11 (plus OCIO's own rounding).
+    const double tol = 1e-3 * std::max(1.0, std::abs(want[c]));
+    EXPECT_NEAR(got[c], want[c], tol) << where << " channel " << c;
+  }
+}
+
+std::vector<nlohmann::json> read_jsonl(const std::string& p) {
+  std::ifstream in(p);
+  std::vector<nlohmann::json> out;
+  for (std::string line; std::getline(in, line);) out.push_back(nlohmann::json::parse(line));
+  return out;
+}
+
+std::string tc_text(const Imf::TimeCode& tc) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%02d:%02d:%02d%c%02d", tc.hours(), tc.minutes(), tc.seconds(), tc.dropFrame() ? ';' : ':',
+                tc.frame());
+  return buf;
+}
+
+const std::string kPattern = VSP_TEST_PATTERN;
+
+}  // namespace
+
+TEST(Vshost, CompositeIsPremultipliedOverInLinearLight) {
+  Scratch s("composite");
+  const std::string plate = write_plate(s, 64, 32, cv::Scalar::all(128));
+  const Result r = vshost({"--plugin", kPattern, "--plate", plate, "--frames", "3", "--out", s.path("out")});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const double p = srgb_to_linear(128 / 255.0);  // the plate in lin_rec709
+  // The pattern's quadrants (premultiplied) and the over equation out = L + P (1 - L.a).
+  const std::array<double, 4> tl{p, p, p, 1};
+  const std::array<double, 4> tr{0.25 + p * 0.5, 0.125 + p * 0.5, 0.0625 + p * 0.5, 1};
+  const std::array<double, 4> bl{0.8, 0.2, 0.1, 1};
+  const std::array<double, 4> br{0.05 + p * 0.75, 0.1 + p * 0.75, 0.15 + p * 0.75, 1};
+  for (int t = 0; t < 3; ++t) {
+    char name[32];
+    std::snprintf(name, sizeof name, "out/frame_%06d.exr", t);
+    const Part c = read_part(s.path(name), "composite");
+    ASSERT_EQ(c.width, 64);  // the output takes the plate's size by default
+    ASSERT_EQ(c.height, 32);
+    for (const auto& [x, y] : std::vector<std::pair<int, int>>{{0, 0}, {31, 15}, {5, 9}}) expect_rgba(c.at(x, y), tl, "TL");
+    for (const auto& [x, y] : std::vector<std::pair<int, int>>{{32, 0}, {63, 15}}) expect_rgba(c.at(x, y), tr, "TR");
+    for (const auto& [x, y] : std::vector<std::pair<int, int>>{{0, 16}, {31, 31}}) expect_rgba(c.at(x, y), bl, "BL");
+    for (const auto& [x, y] : std::vector<std::pair<int, int>>{{32, 16}, {63, 31}}) expect_rgba(c.at(x, y), br, "BR");
+    const Part a = read_part(s.path(name), "avatar");
+    expect_rgba(a.at(0, 0), {0, 0, 0, 0}, "avatar TL");
+    expect_rgba(a.at(40, 4), {0.25, 0.125, 0.0625, 0.5}, "avatar TR");
+    expect_rgba(a.at(40, 20), {0.05, 0.1, 0.15, 0.25}, "avatar BR");
+  }
+}
+
+TEST(Vshost, TimecodeRateAndChromaticitiesInEveryExr) {
+  Scratch s("timecode");
+  const Result r = vshost({"--plugin", kPattern, "--fps", "25", "--timecode", "10:00:00:22", "--frames", "5", "--width",
+                           "16", "--height", "8", "--out", s.path("out")});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const char* expected[] = {"10:00:00:22", "10:00:00:23", "10:00:00:24", "10:00:01:00", "10:00:01:01"};
+  for (int t = 0; t < 5; ++t) {
+    char name[32];
+    std::snprintf(name, sizeof name, "out/frame_%06d.exr", t);
+    for (int part = 0; part < 2; ++part) {
+      const Imf::Header h = header_of(s.path(name), part);
+      ASSERT_TRUE(Imf::hasTimeCode(h));
+      EXPECT_EQ(tc_text(Imf::timeCode(h)), expected[t]);
+      EXPECT_EQ(Imf::framesPerSecond(h).n, 25);
+      EXPECT_EQ(Imf::framesPerSecond(h).d, 1u);
+      const Imf::Chromaticities& c = Imf::chromaticities(h);
+      EXPECT_FLOAT_EQ(c.red.x, 0.64f);
+      EXPECT_FLOAT_EQ(c.green.y, 0.60f);
+      EXPECT_FLOAT_EQ(c.white.x, 0.3127f);
+      EXPECT_EQ(h.typedAttribute<Imf::StringAttribute>("faceover.timecode").value(), expected[t]);
+    }
+  }
+  EXPECT_FALSE(fs::exists(s.path("out/frame_000005.exr")));
+}
+
+TEST(Vshost, ExrheaderPrintsTheTimecode) {
+  Scratch s("exrheader");
+  ASSERT_EQ(vshost({"--plugin", kPattern, "--timecode", "10:00:00:00", "--frames", "3", "--width", "16", "--height",
+                    "8", "--out", s.path("out")})
+                .rc,
+            0);
+  // exrheader is Debian's openexr tool: an independent reader of the file.
+  const Result h = run_program("exrheader", {s.path("out/frame_000002.exr")});
+  ASSERT_EQ(h.rc, 0) << h.err;
+  EXPECT_NE(h.out.find("time 10:00:00:02"), std::string::npos) << h.out;
+  EXPECT_NE(h.out.find("framesPerSecond (type rational): 25/1"), std::string::npos) << h.out;
+  EXPECT_NE(h.out.find("name (type string): \"composite\""), std::string::npos) << h.out;
+  EXPECT_NE(h.out.find("name (type string): \"avatar\""), std::string::npos) << h.out;
+  EXPECT_NE(h.out.find("faceover.tracked (type int): 1"), std::string::npos) << h.out;
+}
+
+TEST(Vshost, DropFrame2997AcrossAMinuteBoundary) {
+  Scratch s("df2997");
+  const Result r = vshost({"--plugin", kPattern, "--fps", "29.97df", "--timecode", "10:00:59;28", "--frames", "4",
+                           "--width", "16", "--height", "8", "--out", s.path("out")});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  // SMPTE 12-1: labels ;00 and ;01 are skipped at minute 1 (not a tenth minute).
+  const char* expected[] = {"10:00:59;28", "10:00:59;29", "10:01:00;02", "10:01:00;03"};
+  const auto records = read_jsonl(s.path("out/faces.jsonl"));
+  ASSERT_EQ(records.size(), 4u);
+  for (int t = 0; t < 4; ++t) {
+    char name[32];
+    std::snprintf(name, sizeof name, "out/frame_%06d.exr", t);
+    const Imf::Header h = header_of(s.path(name));
+    EXPECT_EQ(tc_text(Imf::timeCode(h)), expected[t]);
+    EXPECT_TRUE(Imf::timeCode(h).dropFrame());
+    EXPECT_EQ(Imf::framesPerSecond(h).n, 30000);
+    EXPECT_EQ(Imf::framesPerSecond(h).d, 1001u);
+    EXPECT_EQ(records[t]["timecode"], expected[t]);
+    EXPECT_EQ(records[t]["drop_frame"], true);
+  }
+}
+
+TEST(Vshost, DropFrame5994AcrossAMinuteBoundary) {
+  Scratch s("df5994");
+  const Result r = vshost({"--plugin", kPattern, "--fps", "59.94df", "--timecode", "00:00:59;58", "--frames", "3",
+                           "--width", "16", "--height", "8", "--out", s.path("out")});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  // 59.94 DF drops four labels (;00..;03) at each minute but the tenth.
+  const auto records = read_jsonl(s.path("out/faces.jsonl"));
+  ASSERT_EQ(records.size(), 3u);
+  EXPECT_EQ(records[0]["timecode"], "00:00:59;58");
+  EXPECT_EQ(records[1]["timecode"], "00:00:59;59");
+  EXPECT_EQ(records[2]["timecode"], "00:01:00;04");
+  // In the EXR (SMPTE 12-1 above 30 fps) the address holds the frame pair and the
+  // field bit marks the second frame of the pair.
+  const Imf::TimeCode t1 = Imf::timeCode(header_of(s.path("out/frame_000001.exr")));
+  EXPECT_EQ(t1.frame(), 29);
+  EXPECT_TRUE(t1.fieldPhase());
+  const Imf::TimeCode t2 = Imf::timeCode(header_of(s.path("out/frame_000002.exr")));
+  EXPECT_EQ(tc_text(t2), "00:01:00;02");
+  EXPECT_FALSE(t2.fieldPhase());
+  EXPECT_EQ(Imf::framesPerSecond(header_of(s.path("out/frame_000002.exr"))).n, 60000);
+}
+
+TEST(Vshost, AcescgWorkingSpaceConvertsThePlateAndTagsAp1) {
+  Scratch s("acescg");
+  const std::string plate = write_plate(s, 16, 8, cv::Scalar(0, 0, 255));  // sRGB pure red
+  const Result r = vshost({"--plugin", kPattern, "--plate", plate, "--working-space", "acescg", "--frames", "1", "--out",
+                           s.path("out")});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const Imf::Chromaticities c = Imf::chromaticities(header_of(s.path("out/frame_000000.exr")));
+  EXPECT_FLOAT_EQ(c.red.x, 0.713f);  // ACES AP1
+  EXPECT_FLOAT_EQ(c.red.y, 0.293f);
+  EXPECT_FLOAT_EQ(c.white.x, 0.32168f);
+  // Linear Rec.709 red (1, 0, 0) in ACEScg: the first column of the Bradford-adapted
+  // Rec.709 → AP1 matrix, (0.6131, 0.0702, 0.0206).
+  const Part comp = read_part(s.path("out/frame_000000.exr"), "composite");
+  expect_rgba(comp.at(0, 0), {0.6131, 0.0702, 0.0206, 1}, "TL (plate only)");
+  EXPECT_NE(r.err.find("working space acescg"), std::string::npos) << r.err;
+}
+
+TEST(Vshost, FailingPluginLeavesTheHostRunningAndTheFrameWithoutALayer) {
+  Scratch s("failing");
+  const std::string plate = write_plate(s, 16, 8, cv::Scalar::all(128));
+  const Result r = vshost({"--plugin", VSP_TEST_FAILING, "--plate", plate, "--frames", "4", "--param", "fail_every=2",
+                           "--param", "fail_phase=1", "--out", s.path("out")});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const double p = srgb_to_linear(128 / 255.0);
+  const auto records = read_jsonl(s.path("out/faces.jsonl"));
+  ASSERT_EQ(records.size(), 4u);
+  for (int t = 0; t < 4; ++t) {
+    char name[32];
+    std::snprintf(name, sizeof name, "out/frame_%06d.exr", t);
+    const Part c = read_part(s.path(name), "composite");
+    const Part a = read_part(s.path(name), "avatar");
+    const Imf::Header h = header_of(s.path(name));
+    if (t % 2 == 1) {
+      // The plugin scribbled opaque red before failing: none of it may show.
+      expect_rgba(c.at(3, 3), {p, p, p, 1}, "failed tick composite");
+      expect_rgba(a.at(3, 3), {0, 0, 0, 0}, "failed tick avatar");
+      EXPECT_EQ(h.typedAttribute<Imf::IntAttribute>("faceover.layerComposited").value(), 0);
+      EXPECT_EQ(h.typedAttribute<Imf::IntAttribute>("faceover.tracked").value(), 0);
+      EXPECT_EQ(h.typedAttribute<Imf::StringAttribute>("faceover.pluginResult").value(), "VSP_ERR_NOT_READY");
+      EXPECT_EQ(records[t]["layer_composited"], false);
+      EXPECT_EQ(records[t]["tracked"], false);
+      EXPECT_TRUE(records[t]["faps"].empty());
+    } else {
+      expect_rgba(c.at(3, 3), {0.1 + p * 0.5, 0.2 + p * 0.5, 0.3 + p * 0.5, 1}, "good tick");
+      EXPECT_EQ(records[t]["layer_composited"], true);
+      EXPECT_DOUBLE_EQ(records[t]["faps"]["3"].get<double>(), t);
+    }
+  }
+  EXPECT_NE(r.err.find("tick 1 (00:00:00:01): process returned VSP_ERR_NOT_READY"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("4 tick(s): 2 with a layer, 2 without"), std::string::npos) << r.err;
+}
+
+TEST(Vshost, ThrowingPluginLeavesTheHostRunningAndTheFrameWithoutALayer) {
+  Scratch s("throwing");
+  const std::string plate = write_plate(s, 16, 8, cv::Scalar::all(64));
+  const Result r = vshost({"--plugin", VSP_TEST_THROWING, "--plate", plate, "--frames", "3", "--out", s.path("out")});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const double p = srgb_to_linear(64 / 255.0);
+  expect_rgba(read_part(s.path("out/frame_000000.exr"), "composite").at(1, 1),
+              {0.05 + p * 0.75, 0.1 + p * 0.75, 0.15 + p * 0.75, 1}, "tick 0");
+  expect_rgba(read_part(s.path("out/frame_000001.exr"), "composite").at(1, 1), {p, p, p, 1}, "tick 1 (threw)");
+  expect_rgba(read_part(s.path("out/frame_000002.exr"), "composite").at(1, 1),
+              {0.05 + p * 0.75, 0.1 + p * 0.75, 0.15 + p * 0.75, 1}, "tick 2");
+  EXPECT_NE(r.err.find("throwing: process: simulated failure on tick 1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("process returned VSP_ERR_INTERNAL"), std::string::npos) << r.err;
+}
+
+TEST(Vshost, ParamsAreAppliedBeforeTheFirstTick) {
+  Scratch s("params");
+  const Result r = vshost({"--plugin", kPattern, "--param", "swap=true", "--param", "br_alpha=1", "--param", "gain=2",
+                           "--param", "fap=48", "--frames", "1", "--width", "16", "--height", "8", "--out", s.path("out")});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const Part a = read_part(s.path("out/frame_000000.exr"), "avatar");
+  // swap: the opaque bottom-left colour is now top-left; bottom-right (now top-right)
+  // is alpha 1 with RGB 1 * (0.2, 0.4, 0.6) * gain 2.
+  expect_rgba(a.at(1, 1), {0.8, 0.2, 0.1, 1}, "swapped BL");
+  expect_rgba(a.at(12, 1), {0.4, 0.8, 1.2, 1}, "swapped BR");
+  expect_rgba(a.at(1, 6), {0, 0, 0, 0}, "swapped TL");
+  const auto rec = read_jsonl(s.path("out/faces.jsonl"));
+  ASSERT_EQ(rec.size(), 1u);
+  EXPECT_DOUBLE_EQ(rec[0]["faps"]["48"].get<double>(), 100.0);
+  EXPECT_EQ(rec[0]["faps"].size(), 1u);
+
+  const Result clear = vshost({"--plugin", kPattern, "--param", "mode=clear", "--frames", "1", "--width", "16",
+                               "--height", "8", "--out", s.path("clear")});
+  ASSERT_EQ(clear.rc, 0) << clear.err;
+  EXPECT_EQ(read_jsonl(s.path("clear/faces.jsonl"))[0]["tracked"], false);
+  expect_rgba(read_part(s.path("clear/frame_000000.exr"), "avatar").at(12, 6), {0, 0, 0, 0}, "clear");
+}
+
+TEST(Vshost, UnknownParamIsAUsageErrorListingValidNames) {
+  const Result r = vshost({"--plugin", kPattern, "--param", "gian=2", "--frames", "1"});
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("unknown parameter 'gian'; valid names: swap, fap, br_alpha, gain, mode"), std::string::npos)
+      << r.err;
+}
+
+TEST(Vshost, OutOfRangeAndWrongTypeParamsAreUsageErrors) {
+  Result r = vshost({"--plugin", kPattern, "--param", "fap=99", "--frames", "1"});
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("parameter 'fap' (int, [3, 68]): 99 is outside the range [3, 68]"), std::string::npos) << r.err;
+  r = vshost({"--plugin", kPattern, "--param", "gain=loud", "--frames", "1"});
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("parameter 'gain' (double, [0, 4]): 'loud' is not a finite number"), std::string::npos) << r.err;
+  r = vshost({"--plugin", kPattern, "--param", "swap=2", "--frames", "1"});
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("'2' is not a bool"), std::string::npos) << r.err;
+}
+
+TEST(Vshost, ValueThePluginRefusesIsARuntimeErrorNamingTheParam) {
+  const Result r = vshost({"--plugin", kPattern, "--param", "mode=bogus", "--frames", "1", "--width", "8", "--height", "8"});
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("set_param('mode') returned VSP_ERR_OUT_OF_RANGE"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("mode must be 'quadrants' or 'clear'"), std::string::npos) << r.err;  // the plugin's own log
+}
+
+TEST(Vshost, ListParamsPrintsTheTable) {
+  const Result r = vshost({"--plugin", kPattern, "--list-params"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("Test pattern (tv.faceover.test.pattern 1.2.3)"), std::string::npos) << r.out;
+  for (const char* row : {"swap", "fap       int     [3, 68]", "br_alpha  double  [0, 1]      0.25",
+                          "mode      string  any text    \"quadrants\""}) {
+    EXPECT_NE(r.out.find(row), std::string::npos) << row << "\n" << r.out;
+  }
+}
+
+TEST(Vshost, JsonlHasOneRecordPerTickWithTimecodes) {
+  Scratch s("jsonl");
+  const Result r = vshost({"--plugin", kPattern, "--fps", "24", "--timecode", "01:00:00:22", "--frames", "5", "--width",
+                           "8", "--height", "8", "--out", s.path("out")});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const std::string text = slurp(s.path("out/faces.jsonl"));
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n');  // every record is a whole line
+  const auto rec = read_jsonl(s.path("out/faces.jsonl"));
+  ASSERT_EQ(rec.size(), 5u);
+  const char* expected[] = {"01:00:00:22", "01:00:00:23", "01:00:01:00", "01:00:01:01", "01:00:01:02"};
+  for (int t = 0; t < 5; ++t) {
+    EXPECT_EQ(rec[t]["tick"], t);
+    EXPECT_EQ(rec[t]["timecode"], expected[t]);
+    EXPECT_EQ(rec[t]["face_timecode"], expected[t]);
+    EXPECT_EQ(rec[t]["rate"], "24");
+    EXPECT_EQ(rec[t]["tracked"], true);
+    EXPECT_DOUBLE_EQ(rec[t]["confidence"].get<double>(), 0.75);
+    EXPECT_EQ(rec[t]["latency_frames"], 2);
+    EXPECT_EQ(rec[t]["source_sequence"], 1000 + t);
+    EXPECT_EQ(rec[t]["source_timestamp_ns"].get<uint64_t>() + 1000, rec[t]["host_time_ns"].get<uint64_t>());
+    EXPECT_DOUBLE_EQ(rec[t]["faps"]["3"].get<double>(), 100.0 + t);
+    if (t > 0) {
+      EXPECT_GE(rec[t]["host_time_ns"].get<uint64_t>(), rec[t - 1]["host_time_ns"].get<uint64_t>());
+    }
+  }
+}
+
+TEST(Vshost, BadPlateFileIsNamed) {
+  Scratch s("badplate");
+  std::ofstream(s.path("junk.png")) << "not an image at all";
+  Result r = vshost({"--plugin", kPattern, "--plate", s.path("junk.png"), "--frames", "1"});
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("plate '" + s.path("junk.png") + "': neither an image nor a video"), std::string::npos) << r.err;
+  r = vshost({"--plugin", kPattern, "--plate", s.path("missing.exr"), "--frames", "1"});
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("plate '" + s.path("missing.exr") + "': no such file"), std::string::npos) << r.err;
+  std::ofstream(s.path("junk.exr")) << "not an exr";
+  r = vshost({"--plugin", kPattern, "--plate", s.path("junk.exr"), "--frames", "1"});
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("junk.exr': cannot read as OpenEXR"), std::string::npos) << r.err;
+}
+
+TEST(Vshost, MissingBadMajorAndNonPluginSharedObjectsAreRefused) {
+  Scratch s("plugins");
+  Result r = vshost({"--plugin", s.path("nope.so")});
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("plugin '" + s.path("nope.so") + "': no such file"), std::string::npos) << r.err;
+  r = vshost({"--plugin", VSP_TEST_NOTAPLUGIN});
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("no entry symbol 'vsp_plugin_get_api'"), std::string::npos) << r.err;
+  std::ofstream(s.path("text.so")) << "hello";
+  r = vshost({"--plugin", s.path("text.so")});
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("cannot be loaded as a shared object"), std::string::npos) << r.err;
+  r = vshost({"--plugin", VSP_TEST_BADMAJOR});
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("built for VSP ABI 2.0, but this host implements 1.0"), std::string::npos) << r.err;
+}
+
+TEST(Vshost, BadFlagsAreUsageErrors) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--plugin", kPattern, "--frobnicate"}, "unknown option '--frobnicate'"},
+      {{"--frames", "1"}, "--plugin PATH is required"},
+      {{"--plugin", kPattern, "--fps", "26"}, "--fps '26'"},
+      {{"--plugin", kPattern, "--fps", "25df"}, "--fps '25df'"},
+      {{"--plugin", kPattern, "--fps", "29.97df", "--timecode", "00:01:00;00"}, "--timecode '00:01:00;00'"},
+      {{"--plugin", kPattern, "--timecode", "10:00:00:25"}, "--timecode '10:00:00:25'"},
+      {{"--plugin", kPattern, "--frames", "-3"}, "--frames '-3'"},
+      {{"--plugin", kPattern, "--width", "0", "--height", "10"}, "--width '0'"},
+  };
+  for (const auto& [args, needle] : cases) {
+    const Result r = vshost(args);
+    EXPECT_EQ(r.rc, 2) << needle << "\n" << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << needle << "\n" << r.err;
+  }
+  const Result help = vshost({"--help"});
+  EXPECT_EQ(help.rc, 0);
+  EXPECT_NE(help.out.find("usage: vshost"), std::string::npos);
+}
+
+TEST(Vshost, UnknownColourNamesAreRefusedWithTheValidList) {
+  Result r = vshost({"--plugin", kPattern, "--display", "Cinema", "--frames", "1"});
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("Cinema"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("sRGB Monitor"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("HD-SDI Rec.709"), std::string::npos) << r.err;
+  r = vshost({"--plugin", kPattern, "--display", "sRGB Monitor", "--view", "Rec.1886", "--frames", "1"});
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("Raw"), std::string::npos) << r.err;
+  r = vshost({"--plugin", kPattern, "--plate-colourspace", "sRGB", "--frames", "1"});
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("srgb_texture"), std::string::npos) << r.err;
+  r = vshost({"--plugin", kPattern, "--working-space", "aces_cg", "--frames", "1"});
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("acescg"), std::string::npos) << r.err;
+}
+
+TEST(Vshost, PreviewVideoIsDisplayReferredThroughOcio) {
+  Scratch s("preview");
+  const std::string plate = write_plate(s, 64, 32, cv::Scalar::all(128));
+  const Result r = vshost({"--plugin", kPattern, "--plate", plate, "--frames", "4", "--preview", s.path("p.avi")});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  cv::VideoCapture cap(s.path("p.avi"));
+  ASSERT_TRUE(cap.isOpened());
+  int frames = 0;
+  for (cv::Mat f; cap.read(f);) {
+    ++frames;
+    ASSERT_EQ(f.cols, 64);
+    // The sRGB Monitor / sRGB view re-encodes the linear composite (MJPEG: lossy).
+    const cv::Vec3b tl = f.at<cv::Vec3b>(8, 16);
+    EXPECT_NEAR(tl[1], 128, 4);
+    const cv::Vec3b bl = f.at<cv::Vec3b>(24, 8);  // BGR
+    EXPECT_NEAR(bl[2], 255 * linear_to_srgb(0.8), 6);
+    EXPECT_NEAR(bl[1], 255 * linear_to_srgb(0.2), 6);
+    EXPECT_NEAR(bl[0], 255 * linear_to_srgb(0.1), 6);
+  }
+  EXPECT_EQ(frames, 4);
+  const Result bad = vshost({"--plugin", kPattern, "--frames", "1", "--preview", s.path("p.gif")});
+  EXPECT_EQ(bad.rc, 1);
+  EXPECT_NE(bad.err.find("--preview '" + s.path("p.gif") + "'"), std::string::npos) << bad.err;
+}
+
+TEST(Vshost, OcioEnvironmentAndFlagSelectTheConfig) {
+  Scratch s("ocio");
+  std::ofstream(s.path("studio.ocio")) << faceover::colour::ColourConfig::default_config_text();
+  Result r = vshost({"--plugin", kPattern, "--frames", "1", "--width", "8", "--height", "8"},
+                    {{"OCIO", s.path("studio.ocio")}});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.err.find("OCIO config " + s.path("studio.ocio")), std::string::npos) << r.err;
+  // The plugin is told the same config through VspHostApi.ocio_config.
+  EXPECT_NE(r.err.find("OCIO config '" + s.path("studio.ocio") + "'"), std::string::npos) << r.err;
+  r = vshost({"--plugin", kPattern, "--frames", "1"}, {{"OCIO", s.path("missing.ocio")}});
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("missing.ocio"), std::string::npos) << r.err;
+  r = vshost({"--plugin", kPattern, "--frames", "1", "--ocio-config", s.path("other.ocio")});
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("other.ocio"), std::string::npos) << r.err;
+  r = vshost({"--plugin", kPattern, "--frames", "1", "--width", "8", "--height", "8"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.err.find("OCIO config faceover://default"), std::string::npos) << r.err;
+}
+
+TEST(Vshost, RealtimeRunCompletesEveryTick) {
+  Scratch s("realtime");
+  const Result r = vshost({"--plugin", kPattern, "--realtime", "--fps", "50", "--frames", "5", "--width", "8", "--height",
+                           "8", "--out", s.path("out")});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto rec = read_jsonl(s.path("out/faces.jsonl"));
+  ASSERT_EQ(rec.size(), 5u);
+  // Paced: tick 4 is not issued before 4 frame periods (80 ms) after tick 0 (a lower bound, not a speed check).
+  EXPECT_GE(rec[4]["host_time_ns"].get<uint64_t>() - rec[0]["host_time_ns"].get<uint64_t>(), 80'000'000u);
+}
