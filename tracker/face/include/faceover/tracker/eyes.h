@@ -1,0 +1,142 @@
+// faceover/tracker/eyes.h — eyes by template matching and pair scoring (Prometheus §3.1),
+// and the cold start that finds a face and its eyes with OpenCV's Haar cascades.
+//
+// All matching happens at a canonical working scale: the search window is resized so
+// that the current eye separation becomes `EyeTemplates::eye_separation_px` (the
+// separation the templates were cut at). The cost of a frame therefore does not grow
+// with the camera's resolution, and the actor's templates keep fitting when the actor
+// moves towards or away from the camera (see docs/tracker.md, "scale").
+//
+// Coordinates are image pixels (x right, y down). "Left" is the subject's own left eye,
+// on the image's right.
+// Threading: free functions are reentrant; a CascadeEyeDetector is not thread-safe
+// (cv::CascadeClassifier keeps state); use one per thread.
+// Errors: CascadeEyeDetector's constructor throws faceover::Error naming a cascade file
+// it cannot load. Matching functions never throw on odd input; they return no candidates.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/objdetect.hpp>
+
+#include "faceover/tracker/skin.h"
+
+namespace faceover::tracker {
+
+/// The actor's eye templates: 8-bit grey patches centred on each eye, cut from a
+/// frame resized so that the eyes were `eye_separation_px` apart.
+struct EyeTemplates {
+  cv::Mat left;                 ///< CV_8UC1, subject's left eye
+  cv::Mat right;                ///< CV_8UC1, subject's right eye
+  double eye_separation_px = 0; ///< canonical working eye separation the patches were cut at
+  bool valid() const {
+    return !left.empty() && !right.empty() && left.type() == CV_8UC1 && right.type() == CV_8UC1 &&
+           eye_separation_px > 0;
+  }
+};
+
+/// Cuts templates centred on the two eyes of a BGR frame. The frame is resized so the
+/// eyes lie `canonical_es_px` apart; each patch is `width_per_es × height_per_es` eye
+/// separations. Returns invalid templates when a patch would leave the frame.
+EyeTemplates cut_eye_templates(const cv::Mat& bgr, cv::Point2d left_eye_px, cv::Point2d right_eye_px,
+                               double canonical_es_px = 40.0, double width_per_es = 0.6,
+                               double height_per_es = 0.4);
+
+/// One template match: centre in source pixels and its normalised correlation (−1..1).
+struct EyeCandidate {
+  cv::Point2d centre_px;
+  double quality = 0;
+};
+
+/// Up to `max_count` local maxima of a TM_CCOEFF_NORMED response above `min_quality`,
+/// best first, at least `min_separation` response pixels apart. Peak positions are
+/// refined to sub-pixel by a parabola through the neighbours when `subpixel` is true.
+/// Positions are in response coordinates (top-left of the template placement).
+std::vector<EyeCandidate> response_peaks(const cv::Mat& response, int max_count, double min_quality,
+                                         int min_separation, bool subpixel);
+
+/// Weights and expectations of the paper's pair score.
+struct PairScoring {
+  double expected_separation_px = 40;  ///< usually the last (or neutral) eye separation
+  double quality_weight = 1.0;         ///< × mean of the two match qualities
+  double distance_weight = 1.0;        ///< × |d − expected| / expected
+  double horizontal_weight = 1.5;      ///< × |dy| / d   (0 when the eyes lie level)
+  double skin_weight = 0.5;            ///< × skin fraction between the eyes (the nose)
+  double max_separation_change = 0.35; ///< pairs with |d − expected|/expected above are rejected
+  double max_slope = 0.5;              ///< pairs with |dy|/|dx| above are rejected
+};
+
+/// The score of one pair, or nullopt when the pair is impossible (left not to the
+/// image right of right, separation or slope out of bounds).
+/// `skin_between` is the skin fraction of the strip joining the two centres (0..1).
+std::optional<double> score_pair(const EyeCandidate& left, const EyeCandidate& right, double skin_between,
+                                 const PairScoring& scoring);
+
+/// The best pair found.
+struct EyePair {
+  EyeCandidate left, right;
+  double score = 0;
+};
+
+/// The skin fraction of the strip between two eye centres (height 0.2 × their distance,
+/// from 0.25 to 0.75 of the way), the paper's "skin-coloured pixels between matches".
+double skin_between_eyes(const cv::Mat& bgr, const SkinModel& skin, cv::Point2d left_px, cv::Point2d right_px);
+
+/// The strip skin_between_eyes() looks at, in frame pixels.
+cv::Rect skin_strip_between(cv::Point2d left_px, cv::Point2d right_px);
+
+/// The same from a precomputed 8-bit skin mask (255 = skin) whose top-left pixel is at
+/// `mask_origin_px` in the frame; strip pixels outside the mask count as not skin.
+double skin_between_eyes(const cv::Mat& skin_mask, cv::Point mask_origin_px, cv::Point2d left_px, cv::Point2d right_px);
+
+/// Scores every left × right candidate pair and returns the best, if any is possible.
+/// `skin_between(left, right)` gives the skin fraction between two centres.
+std::optional<EyePair> best_pair(const std::vector<EyeCandidate>& lefts, const std::vector<EyeCandidate>& rights,
+                                 const std::function<double(cv::Point2d, cv::Point2d)>& skin_between,
+                                 const PairScoring& scoring);
+
+/// Search parameters for one frame.
+struct EyeSearch {
+  cv::Rect window_px;          ///< where to look, source pixels (clipped to the frame)
+  double scale = 1.0;          ///< working scale: resize factor applied to the window
+  int candidates_per_eye = 4;
+  double min_quality = 0.45;
+  bool subpixel = false;
+};
+
+/// Matches both templates inside `search.window_px` resized by `search.scale`, and
+/// returns candidates in source pixels (left-eye template → lefts, right → rights).
+void match_eyes(const cv::Mat& bgr, const EyeTemplates& templates, const EyeSearch& search,
+                std::vector<EyeCandidate>& lefts, std::vector<EyeCandidate>& rights);
+
+/// Moves a rough eye centre (e.g. a cascade box centre) to the darkest point, the iris,
+/// of the grey image blurred at iris scale (σ = 0.05 ES), searched within ±`reach_per_es`
+/// eye separations. Returns `centre_px` unchanged when the window leaves the frame.
+cv::Point2d refine_eye_centre(const cv::Mat& bgr, cv::Point2d centre_px, double eye_separation_px,
+                              double reach_per_es = 0.15);
+
+/// Cold start: a face and two eyes from the cascades Debian ships in opencv-data.
+struct CascadeFace {
+  cv::Rect face_px;
+  cv::Point2d left_eye_px, right_eye_px;
+};
+
+class CascadeEyeDetector {
+ public:
+  /// Loads haarcascade_frontalface_default.xml, haarcascade_lefteye_2splits.xml and
+  /// haarcascade_righteye_2splits.xml from `cascade_dir`. Throws faceover::Error.
+  explicit CascadeEyeDetector(const std::string& cascade_dir = "/usr/share/opencv4/haarcascades");
+  /// The largest face whose upper half yields one eye on each side, or nullopt. Eye
+  /// centres are the cascade boxes' centres refined by refine_eye_centre().
+  /// `search_px` limits the face search (empty = whole frame).
+  std::optional<CascadeFace> detect(const cv::Mat& bgr, cv::Rect search_px = {});
+
+ private:
+  cv::CascadeClassifier face_, left_eye_, right_eye_;
+};
+
+}  // namespace faceover::tracker

@@ -1,0 +1,68 @@
+// faceover/tracker/mouth.h — the mouth by Lyons' inside-mouth classifier (Prometheus
+// §3.1, Fig. 7) and the action units derived from its width and height.
+//
+// Pipeline (Fig. 7): classify every pixel of the mouth region (m = (r+g+b)/3; inside
+// when m < 70 and g < m); apply one dilate and one erode (3×3, cv::dilate/cv::erode);
+// take the horizontal and vertical distributions of mouth pixels (column and row
+// counts) and, in each, the bounds of the peak that contains the mean location; width
+// and height are those bounds' extents divided by the current eye separation. The
+// feedback outline keeps, per column, the top- and bottom-most mouth pixels and is
+// dilated once.
+//
+// AU mapping (our choice; the paper gives none, thresholds in docs/tracker.md):
+//   AU26 jaw drop      : height ≥ jaw_drop_height
+//   AU20 lip stretcher : width ≥ stretch_width (mouth opening pulled wide)
+//   AU16 lip pucker    : an opening narrower than pucker_max_width with
+//                        height ≥ pucker_min_height and height/width ≥ pucker_min_aspect
+// Threading: free functions, reentrant.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+namespace faceover::tracker {
+
+/// Lyons' classifier on 8-bit r, g, b.
+bool lyons_inside_mouth(int r, int g, int b);
+/// Lyons' classifier after scaling r, g, b by `gain` (> 0): m·gain < 70 and g < m.
+bool lyons_inside_mouth_scaled(int r, int g, int b, double gain);
+
+/// Bounds [first, last] (inclusive, in bins) of the run of bins > `floor` that contains
+/// `mean_bin`; when that bin is itself at or below the floor, the nearest bin above it
+/// is used. {-1, -1} when no bin is above the floor.
+cv::Vec2i peak_bounds_containing(const std::vector<int>& distribution, double mean_bin, int floor = 0);
+
+struct MouthThresholds {
+  /// A distribution's peak is the run of bins above this fraction of its largest bin
+  /// (our reading of "the peak"; 0 = any mouth pixel, the run of all non-empty bins).
+  double peak_floor_fraction = 0.0;
+  /// Beyond the paper: 0 applies Lyons' classifier to the camera's values as printed.
+  /// > 0 first scales the region's r, g, b by reference / median(m) of the region, so
+  /// that the region's typical (skin) brightness becomes this value; Lyons' constants then
+  /// apply unchanged. g < m is scale-invariant; only m < 70 is affected.
+  double normalise_to_m = 200;
+  double open_height = 0.07;        ///< mouth counts as open (the truth test's open/closed)
+  double jaw_drop_height = 0.16;    ///< AU26
+  double stretch_width = 0.85;      ///< AU20
+  double pucker_max_width = 0.45;   ///< AU16
+  double pucker_min_height = 0.08;
+  double pucker_min_aspect = 0.55;
+};
+
+struct MouthMeasurement {
+  bool found = false;               ///< any inside-mouth pixel after the morphology
+  double width = 0, height = 0;     ///< relative to the eye separation
+  cv::Rect bounds_px;               ///< the peak bounds, source pixels
+  cv::Point2d mean_px;              ///< mean location of mouth pixels, source pixels
+  int pixel_count = 0;
+  cv::Mat inside_mask;              ///< CV_8UC1 over the region, after dilate+erode
+  cv::Mat outline_mask;             ///< CV_8UC1 over the region, Fig. 7's feedback image
+  bool open = false;
+  float au16 = 0, au20 = 0, au26 = 0;  ///< bivalent states 0/1
+  float au16_intensity = 0, au20_intensity = 0, au26_intensity = 0;  ///< 0..1, linear in the measure
+};
+
+/// Measures the mouth inside `region_px` of a BGR frame. `eye_separation_px` > 0.
+MouthMeasurement measure_mouth(const cv::Mat& bgr, cv::Rect region_px, double eye_separation_px,
+                               const MouthThresholds& thresholds = {});
+
+}  // namespace faceover::tracker

@@ -1,0 +1,152 @@
+// faceover/tracker/tracker.h — the face tracker of the Prometheus paper (§3.1): eyes,
+// skin, head sides, head pose (FAPs 48–50), mouth AUs 16/20/26 and wrinkle AUs
+// 2/4/6/9/12, one Observation per BGR frame, and the feedback display of Fig. 8.
+//
+// Input: cv::Mat CV_8UC3 BGR frames of any size, in order. The tracker keeps state
+// between frames (templates, last eye positions, skin model, neutral head, adaptive
+// thresholds): feed it one video stream.
+// Cold start: without a profile the first frames are searched with OpenCV's Haar
+// cascades (opencv-data); the first frame where a face and both eyes are found gives
+// the actor's eye templates, the skin sample and the neutral head. With a profile the
+// actor's templates are matched from the first frame (searching the whole frame).
+// Errors: the constructor throws faceover::Error if the cascades cannot be loaded;
+// track() never throws for a bad frame (empty, not 8-bit 3-channel): it returns
+// found = false with status BadFrame.
+// Threading: not thread-safe; one thread drives a FaceTracker.
+// Units: pixels of the input frame, radians with MPEG-4 signs (pose.h), mouth sizes in
+// eye separations, durations in microseconds.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "faceover/tracker/eyes.h"
+#include "faceover/tracker/head.h"
+#include "faceover/tracker/mouth.h"
+#include "faceover/tracker/pose.h"
+#include "faceover/tracker/profile.h"
+#include "faceover/tracker/skin.h"
+#include "faceover/tracker/wrinkles.h"
+
+namespace faceover::tracker {
+
+/// The action units the tracker reports, in Observation::aus order.
+enum class ActionUnit : uint32_t { Au2 = 1, Au4, Au6, Au9, Au12, Au16, Au20, Au26 };
+inline constexpr std::size_t kActionUnitCount = 8;
+/// FACS number of the AU at Observation::aus[i]: 2, 4, 6, 9, 12, 16, 20, 26.
+int facs_number(std::size_t index);
+
+struct AuReading {
+  double score = 0;      ///< wrinkle score (mean Sobel magnitude) or mouth measure (width/height in ES)
+  double threshold = 0;  ///< threshold in force this frame (same units as score)
+  int state = 0;         ///< bivalent output 0/1 (the paper's)
+  float intensity = 0;   ///< beyond the paper: 0..1, (score − threshold)/threshold clamped
+};
+
+enum class TrackStatus : uint32_t {
+  Tracked = 1,     ///< eyes found, everything measured
+  Searching,       ///< no templates yet; the cascades found no face with two eyes
+  Lost,            ///< templates exist but no acceptable eye pair this frame
+  BadFrame,        ///< empty or not CV_8UC3
+};
+
+struct StageTimings {  ///< microseconds spent in each stage this frame
+  double cold_start_us = 0, eyes_us = 0, skin_us = 0, head_us = 0, pose_us = 0, mouth_us = 0,
+         wrinkles_us = 0, total_us = 0;
+};
+
+struct Observation {
+  bool found = false;
+  TrackStatus status = TrackStatus::Searching;
+  uint64_t timestamp_ns = 0;        ///< as passed to track()
+  cv::Point2d left_eye_px;          ///< subject's own left eye (image right)
+  cv::Point2d right_eye_px;
+  double eye_separation_px = 0;
+  HeadSides head_sides;             ///< LH = left_x_px (image left), RH = right_x_px
+  cv::Point2d bridge_of_nose_px;    ///< BN: midpoint of the eyes
+  double yaw_rad = 0, pitch_rad = 0, roll_rad = 0;  ///< MPEG-4 signs (pose.h)
+  HeadRotationFaps faps;            ///< FAP 48/49/50 in 1e-5 rad
+  double mouth_width = 0, mouth_height = 0;  ///< relative to the eye separation
+  bool mouth_open = false;
+  cv::Rect mouth_bounds_px;
+  FaceRegions regions;
+  std::array<AuReading, kActionUnitCount> aus{};  ///< AU 2,4,6,9,12,16,20,26
+  float confidence = 0;             ///< 0..1: mean template match quality of the pair, 0 when not found
+  bool cold_started = false;        ///< this frame ran the cascades
+  StageTimings timings;
+  cv::Mat mouth_outline;            ///< Fig. 7 outline over regions.mouth (CV_8UC1), may be empty
+  const AuReading& au(ActionUnit a) const { return aus[static_cast<std::size_t>(a) - 1]; }
+};
+
+/// What to do when the eyes are lost.
+enum class Recovery : uint32_t {
+  WidenWindow = 1,  ///< the paper's: search the templates over a growing window, then the frame
+  Cascade,          ///< beyond the paper: after `cascade_after_lost` frames re-find the face with the cascades
+};
+
+struct TrackerConfig {
+  std::string cascade_dir = "/usr/share/opencv4/haarcascades";
+  double canonical_es_px = 40.0;     ///< working eye separation for matching and wrinkles
+  double template_width_per_es = 0.6, template_height_per_es = 0.4;
+  double window_half_width_per_es = 0.45;   ///< search window around each last eye
+  double window_half_height_per_es = 0.3;
+  bool multi_scale = false;          ///< also match at ×0.95 and ×1.05 of the current scale
+  bool subpixel = false;             ///< beyond the paper: parabolic sub-pixel peaks
+  Recovery recovery = Recovery::WidenWindow;
+  int cascade_after_lost = 3;
+  double min_quality = 0.45;         ///< per-eye minimum normalised correlation
+  PairScoring scoring{};
+  double min_pair_score = 0.2;
+  HeadSideScan head_scan{};
+  double skin_luma_weight = 0.25;
+  MouthThresholds mouth{};
+  double wrinkle_c_per_neutral = 0.25;  ///< c = this × the neutral frame's score
+  double wrinkle_beta = 0.95;
+  std::size_t wrinkle_interval_frames = 100;
+  bool normalise_illumination = false;  ///< beyond the paper, before the wrinkle detectors
+};
+
+class FaceTracker {
+ public:
+  /// Throws faceover::Error when the cascades cannot be loaded or the profile's
+  /// templates are invalid.
+  explicit FaceTracker(TrackerConfig config = {}, std::optional<ActorProfile> profile = {});
+
+  /// One frame. Never throws for a bad frame: found = false, status BadFrame.
+  Observation track(const cv::Mat& bgr, uint64_t timestamp_ns);
+
+  /// The paper's Fig. 8 feedback: eyes, head sides, the six regions, the mouth outline
+  /// and an icon per active AU, drawn over `bgr_inout` (CV_8UC3, the frame that was
+  /// tracked). Does nothing for other image types.
+  void draw_feedback(cv::Mat& bgr_inout, const Observation& obs) const;
+
+  /// NES of the neutral head (0 before the first tracked frame).
+  double neutral_eye_separation_px() const { return neutral_.eye_separation_px; }
+  const NeutralHead& neutral() const { return neutral_; }
+  bool has_templates() const { return templates_.valid(); }
+  /// The profile learnt so far (templates, neutral head, skin, current thresholds).
+  ActorProfile profile() const;
+  const TrackerConfig& config() const { return config_; }
+
+ private:
+  bool locate_eyes(const cv::Mat& bgr, Observation& obs);
+  bool cold_start(const cv::Mat& bgr, Observation& obs);
+  void measure(const cv::Mat& bgr, Observation& obs);
+
+  TrackerConfig config_;
+  std::optional<CascadeEyeDetector> cascades_;
+  EyeTemplates templates_;
+  SkinModel skin_;
+  NeutralHead neutral_;
+  std::array<WrinkleDetector, kWrinkleDetectorCount> wrinkles_{};
+  std::optional<std::array<DetectorState, kWrinkleDetectorCount>> profile_detectors_;
+  bool have_last_ = false;
+  cv::Point2d last_left_, last_right_;
+  int lost_frames_ = 0;
+};
+
+}  // namespace faceover::tracker

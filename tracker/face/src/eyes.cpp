@@ -1,0 +1,245 @@
+#include "faceover/tracker/eyes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <opencv2/imgproc.hpp>
+
+#include "faceover/support/error.h"
+
+namespace faceover::tracker {
+namespace {
+
+cv::Rect clip(cv::Rect r, cv::Size s) { return r & cv::Rect(0, 0, s.width, s.height); }
+
+cv::Mat grey_of(const cv::Mat& bgr_roi) {
+  cv::Mat g;
+  cv::cvtColor(bgr_roi, g, cv::COLOR_BGR2GRAY);
+  return g;
+}
+
+// Parabola vertex through three samples; offset in [-0.5, 0.5] from the middle one.
+double parabolic_offset(float a, float b, float c) {
+  const double den = double(a) - 2.0 * b + c;
+  if (std::abs(den) < 1e-12) return 0.0;
+  return std::clamp(0.5 * (double(a) - c) / den, -0.5, 0.5);
+}
+
+}  // namespace
+
+EyeTemplates cut_eye_templates(const cv::Mat& bgr, cv::Point2d left_eye_px, cv::Point2d right_eye_px,
+                               double canonical_es_px, double width_per_es, double height_per_es) {
+  EyeTemplates t;
+  if (bgr.empty() || bgr.type() != CV_8UC3) return t;
+  const double es = cv::norm(left_eye_px - right_eye_px);
+  if (!(es > 1.0) || !(canonical_es_px > 1.0)) return t;
+  const double k = canonical_es_px / es;
+  const int tw = std::max(5, int(std::lround(width_per_es * canonical_es_px)) | 1);
+  const int th = std::max(5, int(std::lround(height_per_es * canonical_es_px)) | 1);
+  auto cut = [&](cv::Point2d c) -> cv::Mat {
+    // Source rectangle a little larger than the patch, resized, then the exact patch.
+    const double half_w = (tw / 2.0 + 2) / k, half_h = (th / 2.0 + 2) / k;
+    const cv::Rect src(int(std::floor(c.x - half_w)), int(std::floor(c.y - half_h)),
+                       int(std::ceil(2 * half_w)) + 1, int(std::ceil(2 * half_h)) + 1);
+    if (clip(src, bgr.size()) != src) return {};
+    // Affine map taking the eye centre to the patch centre at scale k.
+    cv::Mat m = (cv::Mat_<double>(2, 3) << k, 0, (tw - 1) / 2.0 - k * c.x, 0, k, (th - 1) / 2.0 - k * c.y);
+    cv::Mat g = grey_of(bgr(src));
+    m.at<double>(0, 2) += k * src.x;
+    m.at<double>(1, 2) += k * src.y;
+    cv::Mat out;
+    cv::warpAffine(g, out, m, cv::Size(tw, th), k < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+    return out;
+  };
+  t.left = cut(left_eye_px);
+  t.right = cut(right_eye_px);
+  if (t.left.empty() || t.right.empty()) return {};
+  t.eye_separation_px = canonical_es_px;
+  return t;
+}
+
+std::vector<EyeCandidate> response_peaks(const cv::Mat& response, int max_count, double min_quality,
+                                         int min_separation, bool subpixel) {
+  std::vector<EyeCandidate> out;
+  if (response.empty() || response.type() != CV_32FC1 || max_count <= 0) return out;
+  cv::Mat r = response.clone();
+  for (int i = 0; i < max_count; ++i) {
+    double maxv = 0;
+    cv::Point p;
+    cv::minMaxLoc(r, nullptr, &maxv, nullptr, &p);
+    if (!(maxv >= min_quality)) break;
+    cv::Point2d c(p.x, p.y);
+    if (subpixel) {
+      if (p.x > 0 && p.x < response.cols - 1)
+        c.x += parabolic_offset(response.at<float>(p.y, p.x - 1), response.at<float>(p.y, p.x),
+                                response.at<float>(p.y, p.x + 1));
+      if (p.y > 0 && p.y < response.rows - 1)
+        c.y += parabolic_offset(response.at<float>(p.y - 1, p.x), response.at<float>(p.y, p.x),
+                                response.at<float>(p.y + 1, p.x));
+    }
+    out.push_back({c, maxv});
+    cv::rectangle(r, cv::Rect(p.x - min_separation, p.y - min_separation, 2 * min_separation + 1, 2 * min_separation + 1),
+                  cv::Scalar(-2.0), cv::FILLED);
+  }
+  return out;
+}
+
+std::optional<double> score_pair(const EyeCandidate& left, const EyeCandidate& right, double skin_between,
+                                 const PairScoring& s) {
+  const double dx = left.centre_px.x - right.centre_px.x;
+  const double dy = left.centre_px.y - right.centre_px.y;
+  if (!(dx > 0)) return std::nullopt;  // the subject's left eye lies to the image right
+  const double d = std::hypot(dx, dy);
+  const double expected = s.expected_separation_px > 0 ? s.expected_separation_px : d;
+  const double rel_change = std::abs(d - expected) / expected;
+  if (rel_change > s.max_separation_change) return std::nullopt;
+  if (std::abs(dy) / dx > s.max_slope) return std::nullopt;
+  return s.quality_weight * 0.5 * (left.quality + right.quality) - s.distance_weight * rel_change -
+         s.horizontal_weight * std::abs(dy) / d + s.skin_weight * std::clamp(skin_between, 0.0, 1.0);
+}
+
+cv::Rect skin_strip_between(cv::Point2d l, cv::Point2d r) {
+  const double d = cv::norm(l - r);
+  const cv::Point2d a = r + 0.25 * (l - r), b = r + 0.75 * (l - r);
+  const int h = std::max(1, int(std::lround(0.2 * d)));
+  return {int(std::lround(std::min(a.x, b.x))), int(std::lround(0.5 * (a.y + b.y) - h / 2.0)),
+          std::max(1, int(std::lround(std::abs(b.x - a.x)))), h};
+}
+
+double skin_between_eyes(const cv::Mat& bgr, const SkinModel& skin, cv::Point2d l, cv::Point2d r) {
+  return skin.skin_fraction(bgr, skin_strip_between(l, r));
+}
+
+double skin_between_eyes(const cv::Mat& mask, cv::Point origin, cv::Point2d l, cv::Point2d r) {
+  const cv::Rect strip = skin_strip_between(l, r);
+  const cv::Rect inside = (strip - origin) & cv::Rect(0, 0, mask.cols, mask.rows);
+  if (strip.area() <= 0 || mask.empty()) return 0.0;
+  return inside.empty() ? 0.0 : double(cv::countNonZero(mask(inside))) / double(strip.area());
+}
+
+std::optional<EyePair> best_pair(const std::vector<EyeCandidate>& lefts, const std::vector<EyeCandidate>& rights,
+                                 const std::function<double(cv::Point2d, cv::Point2d)>& skin_between,
+                                 const PairScoring& scoring) {
+  std::optional<EyePair> best;
+  for (const auto& l : lefts)
+    for (const auto& r : rights) {
+      if (!(l.centre_px.x > r.centre_px.x)) continue;
+      const double between = skin_between ? skin_between(l.centre_px, r.centre_px) : 1.0;
+      const auto s = score_pair(l, r, between, scoring);
+      if (s && (!best || *s > best->score)) best = EyePair{l, r, *s};
+    }
+  return best;
+}
+
+void match_eyes(const cv::Mat& bgr, const EyeTemplates& t, const EyeSearch& search,
+                std::vector<EyeCandidate>& lefts, std::vector<EyeCandidate>& rights) {
+  lefts.clear();
+  rights.clear();
+  if (bgr.empty() || bgr.type() != CV_8UC3 || !t.valid() || !(search.scale > 0)) return;
+  const cv::Rect win = clip(search.window_px, bgr.size());
+  if (win.empty()) return;
+  cv::Mat g = grey_of(bgr(win));
+  cv::Mat work;
+  if (std::abs(search.scale - 1.0) < 1e-3) {
+    work = g;
+  } else {
+    cv::resize(g, work, cv::Size(), search.scale, search.scale, search.scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+  }
+  auto run = [&](const cv::Mat& templ, std::vector<EyeCandidate>& out) {
+    if (work.cols < templ.cols || work.rows < templ.rows) return;
+    cv::Mat resp;
+    cv::matchTemplate(work, templ, resp, cv::TM_CCOEFF_NORMED);
+    const int sep = std::max(2, templ.rows / 3);
+    for (auto c : response_peaks(resp, search.candidates_per_eye, search.min_quality, sep, search.subpixel)) {
+      // Template centre in working pixels → source pixels (pixel centres map as (x+0.5)/s−0.5).
+      const double wx = c.centre_px.x + (templ.cols - 1) / 2.0, wy = c.centre_px.y + (templ.rows - 1) / 2.0;
+      c.centre_px = {win.x + (wx + 0.5) / search.scale - 0.5, win.y + (wy + 0.5) / search.scale - 0.5};
+      out.push_back(c);
+    }
+  };
+  run(t.left, lefts);
+  run(t.right, rights);
+}
+
+cv::Point2d refine_eye_centre(const cv::Mat& bgr, cv::Point2d c, double es, double reach_per_es) {
+  if (bgr.empty() || bgr.type() != CV_8UC3 || !(es > 0)) return c;
+  const double sigma = std::max(0.8, 0.05 * es);
+  const int reach = std::max(1, int(std::lround(reach_per_es * es)));
+  const int pad = int(std::ceil(3 * sigma));
+  const cv::Rect roi(int(std::lround(c.x)) - reach - pad, int(std::lround(c.y)) - reach - pad, 2 * (reach + pad) + 1,
+                     2 * (reach + pad) + 1);
+  if (clip(roi, bgr.size()) != roi) return c;
+  cv::Mat g = grey_of(bgr(roi)), b;
+  cv::GaussianBlur(g, b, cv::Size(), sigma);
+  cv::Point p;
+  cv::minMaxLoc(b(cv::Rect(pad, pad, 2 * reach + 1, 2 * reach + 1)), nullptr, nullptr, &p, nullptr);
+  return {double(roi.x + pad + p.x), double(roi.y + pad + p.y)};
+}
+
+CascadeEyeDetector::CascadeEyeDetector(const std::string& dir) {
+  auto load = [&](cv::CascadeClassifier& c, const char* name) {
+    const auto path = std::filesystem::path(dir) / name;
+    bool ok = false;
+    try {
+      ok = c.load(path.string());
+    } catch (const cv::Exception&) {
+      ok = false;
+    }
+    if (!ok) throw faceover::Error("tracker: cannot load Haar cascade " + path.string() + " (package opencv-data)");
+  };
+  load(face_, "haarcascade_frontalface_default.xml");
+  load(left_eye_, "haarcascade_lefteye_2splits.xml");
+  load(right_eye_, "haarcascade_righteye_2splits.xml");
+}
+
+std::optional<CascadeFace> CascadeEyeDetector::detect(const cv::Mat& bgr, cv::Rect search_px) {
+  if (bgr.empty() || bgr.type() != CV_8UC3) return std::nullopt;
+  const cv::Rect area = search_px.empty() ? cv::Rect(0, 0, bgr.cols, bgr.rows) : clip(search_px, bgr.size());
+  if (area.width < 24 || area.height < 24) return std::nullopt;
+  // Faces are searched at <= 400 px width: the cascade's cost grows with the pixel count
+  // and a close-up face stays far above its 24 px minimum.
+  const double fs = std::min(1.0, 400.0 / area.width);
+  cv::Mat g = grey_of(bgr(area)), small;
+  if (fs < 1.0)
+    cv::resize(g, small, cv::Size(), fs, fs, cv::INTER_AREA);
+  else
+    small = g;
+  cv::equalizeHist(small, small);
+  std::vector<cv::Rect> faces;
+  face_.detectMultiScale(small, faces, 1.1, 4, 0, cv::Size(std::max(24, small.cols / 10), std::max(24, small.cols / 10)));
+  std::sort(faces.begin(), faces.end(), [](const cv::Rect& a, const cv::Rect& b) { return a.area() > b.area(); });
+  for (const auto& f_small : faces) {
+    const cv::Rect f(area.x + int(f_small.x / fs), area.y + int(f_small.y / fs), int(f_small.width / fs),
+                     int(f_small.height / fs));
+    // Eyes in the upper half of the face, one cascade per side, at a face width of
+    // ~160 px (the 2splits cascades need eyes of ~20 px and more).
+    const cv::Rect upper = clip(cv::Rect(f.x, f.y + f.height / 5, f.width, f.height * 2 / 5), bgr.size());
+    if (upper.empty()) continue;
+    const double es = 160.0 / f.width;
+    cv::Mat ug = grey_of(bgr(upper)), u;
+    cv::resize(ug, u, cv::Size(), es, es, es < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+    cv::equalizeHist(u, u);
+    auto find = [&](cv::CascadeClassifier& c, cv::Rect half) -> std::optional<cv::Point2d> {
+      std::vector<cv::Rect> eyes;
+      c.detectMultiScale(u(half), eyes, 1.05, 3, 0, cv::Size(18, 12));
+      if (eyes.empty()) return std::nullopt;
+      // The largest detection; its centre, back in source pixels.
+      const auto e = *std::max_element(eyes.begin(), eyes.end(), [](auto& a, auto& b) { return a.area() < b.area(); });
+      const double cx = half.x + e.x + e.width / 2.0, cy = half.y + e.y + e.height / 2.0;
+      return cv::Point2d(upper.x + cx / es, upper.y + cy / es);
+    };
+    const cv::Rect image_left(0, 0, u.cols / 2, u.rows), image_right(u.cols / 2, 0, u.cols - u.cols / 2, u.rows);
+    // The subject's right eye is on the image's left.
+    auto right = find(right_eye_, image_left);
+    if (!right) right = find(left_eye_, image_left);
+    auto left = find(left_eye_, image_right);
+    if (!left) left = find(right_eye_, image_right);
+    if (!left || !right) continue;
+    const double d = cv::norm(*left - *right);
+    return CascadeFace{f, refine_eye_centre(bgr, *left, d), refine_eye_centre(bgr, *right, d)};
+  }
+  return std::nullopt;
+}
+
+}  // namespace faceover::tracker

@@ -1,0 +1,265 @@
+#include "faceover/tracker/tracker.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "faceover/support/error.h"
+
+namespace faceover::tracker {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double us_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+}
+
+constexpr int kFacs[kActionUnitCount] = {2, 4, 6, 9, 12, 16, 20, 26};
+// Wrinkle detector index (profile.h order: AU2, AU4, AU9, AU12, AU6) → Observation::aus index.
+constexpr std::size_t kDetectorAu[kWrinkleDetectorCount] = {0, 1, 3, 4, 2};
+
+cv::Rect clip(cv::Rect r, cv::Size s) { return r & cv::Rect(0, 0, s.width, s.height); }
+
+cv::Rect around(cv::Point2d a, cv::Point2d b, double half_w, double half_h) {
+  const double x0 = std::min(a.x, b.x) - half_w, x1 = std::max(a.x, b.x) + half_w;
+  const double y0 = std::min(a.y, b.y) - half_h, y1 = std::max(a.y, b.y) + half_h;
+  return cv::Rect(int(std::floor(x0)), int(std::floor(y0)), int(std::ceil(x1 - x0)) + 1, int(std::ceil(y1 - y0)) + 1);
+}
+
+}  // namespace
+
+int facs_number(std::size_t index) { return index < kActionUnitCount ? kFacs[index] : 0; }
+
+FaceTracker::FaceTracker(TrackerConfig config, std::optional<ActorProfile> profile) : config_(std::move(config)) {
+  cascades_.emplace(config_.cascade_dir);
+  if (profile) {
+    if (!profile->templates.valid()) throw faceover::Error("tracker: the actor profile has no valid eye templates");
+    templates_ = profile->templates;
+    skin_ = profile->skin;
+    neutral_ = profile->neutral;
+    if (profile->has_detectors) profile_detectors_ = profile->detectors;
+  }
+}
+
+ActorProfile FaceTracker::profile() const {
+  ActorProfile p;
+  p.templates = templates_;
+  p.neutral = neutral_;
+  p.skin = skin_;
+  p.has_detectors = wrinkles_[0].initialised();
+  for (std::size_t i = 0; i < kWrinkleDetectorCount; ++i) p.detectors[i] = {wrinkles_[i].threshold(), wrinkles_[i].c()};
+  return p;
+}
+
+bool FaceTracker::cold_start(const cv::Mat& bgr, Observation& obs) {
+  const auto t0 = Clock::now();
+  obs.cold_started = true;
+  const auto face = cascades_->detect(bgr);
+  if (face) {
+    EyeTemplates t = cut_eye_templates(bgr, face->left_eye_px, face->right_eye_px, config_.canonical_es_px,
+                                       config_.template_width_per_es, config_.template_height_per_es);
+    if (t.valid()) {
+      templates_ = t;
+      have_last_ = true;
+      last_left_ = face->left_eye_px;
+      last_right_ = face->right_eye_px;
+    }
+  }
+  obs.timings.cold_start_us = us_since(t0);
+  return templates_.valid();
+}
+
+bool FaceTracker::locate_eyes(const cv::Mat& bgr, Observation& obs) {
+  const auto t0 = Clock::now();
+  const double tes = templates_.eye_separation_px;
+  const double th_half_w = templates_.left.cols / 2.0, th_half_h = templates_.left.rows / 2.0;
+  cv::Rect window;
+  double es_guess = 0;
+  double max_change = config_.scoring.max_separation_change;
+  bool lost_search = false;
+  if (have_last_ && !(config_.recovery == Recovery::Cascade && lost_frames_ >= config_.cascade_after_lost)) {
+    es_guess = cv::norm(last_left_ - last_right_);
+    // The window grows with every lost frame (the paper's "recover when lost").
+    const double grow = 1.0 + lost_frames_;
+    const double k = es_guess / tes;
+    window = around(last_left_, last_right_, grow * config_.window_half_width_per_es * es_guess + k * th_half_w + 2,
+                    grow * config_.window_half_height_per_es * es_guess + k * th_half_h + 2);
+    lost_search = lost_frames_ > 0;
+  } else if (config_.recovery == Recovery::Cascade || !have_last_) {
+    // Find the face again (or, with a profile, the first time) and match the actor's
+    // templates over its upper half at the scale the cascade suggests.
+    const auto tc = Clock::now();
+    obs.cold_started = true;
+    const auto face = cascades_->detect(bgr);
+    obs.timings.cold_start_us += us_since(tc);
+    if (face) {
+      es_guess = cv::norm(face->left_eye_px - face->right_eye_px);
+      window = clip(cv::Rect(face->face_px.x, face->face_px.y, face->face_px.width, face->face_px.height * 3 / 5),
+                    bgr.size());
+      max_change = std::max(max_change, 0.5);
+    } else if (have_last_) {
+      es_guess = cv::norm(last_left_ - last_right_);
+      window = cv::Rect(0, 0, bgr.cols, bgr.rows);
+    } else if (neutral_.valid()) {
+      es_guess = neutral_.eye_separation_px;
+      window = cv::Rect(0, 0, bgr.cols, bgr.rows);
+      max_change = std::max(max_change, 0.5);
+    }
+    lost_search = true;
+  }
+  window = clip(window, bgr.size());
+  if (window.empty() || !(es_guess > 1)) {
+    obs.timings.eyes_us = us_since(t0);
+    return false;
+  }
+  PairScoring scoring = config_.scoring;
+  scoring.expected_separation_px = es_guess;
+  scoring.max_separation_change = max_change;
+  std::vector<double> scales{tes / es_guess};
+  if (config_.multi_scale) {
+    scales.push_back(scales[0] * 0.95);
+    scales.push_back(scales[0] * 1.05);
+    if (lost_search) {
+      scales.push_back(scales[0] * 0.85);
+      scales.push_back(scales[0] * 1.15);
+    }
+  }
+  std::optional<EyePair> best;
+  std::vector<EyeCandidate> lefts, rights;
+  for (double s : scales) {
+    EyeSearch search{window, s, 4, config_.min_quality, config_.subpixel};
+    match_eyes(bgr, templates_, search, lefts, rights);
+    // One skin mask over the union of the candidate pairs' strips serves every pair's
+    // "nose" test.
+    cv::Rect area;
+    for (const auto& l : lefts)
+      for (const auto& r : rights)
+        if (l.centre_px.x > r.centre_px.x) area |= skin_strip_between(l.centre_px, r.centre_px);
+    area = clip(area, bgr.size());
+    const cv::Mat skin_mask = area.empty() ? cv::Mat() : skin_.mask(bgr, area);
+    const auto between = [&](cv::Point2d l, cv::Point2d r) { return skin_between_eyes(skin_mask, area.tl(), l, r); };
+    const auto pair = best_pair(lefts, rights, between, scoring);
+    if (pair && (!best || pair->score > best->score)) best = pair;
+  }
+  obs.timings.eyes_us = us_since(t0);
+  if (!best || best->score < config_.min_pair_score) return false;
+  obs.left_eye_px = best->left.centre_px;
+  obs.right_eye_px = best->right.centre_px;
+  obs.confidence = float(std::clamp(0.5 * (best->left.quality + best->right.quality), 0.0, 1.0));
+  return true;
+}
+
+void FaceTracker::measure(const cv::Mat& bgr, Observation& obs) {
+  const double es = cv::norm(obs.left_eye_px - obs.right_eye_px);
+  obs.eye_separation_px = es;
+  obs.bridge_of_nose_px = 0.5 * (obs.left_eye_px + obs.right_eye_px);
+  const cv::Point2d bn = obs.bridge_of_nose_px;
+
+  auto t = Clock::now();
+  if (!skin_.ready()) {
+    // The paper's sample "near the eyes": the cheeks and nose just below them.
+    const cv::Rect sample(int(std::lround(obs.right_eye_px.x - 0.1 * es)), int(std::lround(bn.y + 0.3 * es)),
+                          int(std::lround(1.2 * es)), int(std::lround(0.25 * es)) + 1);
+    skin_ = SkinModel::sample(bgr, sample, config_.skin_luma_weight);
+  }
+  obs.timings.skin_us = us_since(t);
+
+  t = Clock::now();
+  obs.head_sides = find_head_sides(bgr, skin_, bn, es, config_.head_scan);
+  obs.timings.head_us = us_since(t);
+
+  t = Clock::now();
+  PoseFeatures f{obs.left_eye_px, obs.right_eye_px, obs.head_sides.left_x_px, obs.head_sides.right_x_px, bn};
+  if (!neutral_.valid() && obs.head_sides.width_px() > 0.5 * es) neutral_ = make_neutral(f);
+  if (neutral_.valid()) {
+    const HeadPose pose = estimate_pose(f, neutral_);
+    obs.yaw_rad = pose.yaw_rad;
+    obs.pitch_rad = pose.pitch_rad;
+    obs.roll_rad = pose.roll_rad;
+    obs.faps = to_faps(pose);
+  } else {
+    obs.roll_rad = roll_rad(f);
+    obs.faps = to_faps({0, 0, obs.roll_rad, 0, 1});
+  }
+  obs.regions = make_regions(obs.left_eye_px, obs.right_eye_px, obs.head_sides, bgr.size());
+  obs.timings.pose_us = us_since(t);
+
+  t = Clock::now();
+  const MouthMeasurement m = measure_mouth(bgr, obs.regions.mouth, es, config_.mouth);
+  obs.mouth_width = m.width;
+  obs.mouth_height = m.height;
+  obs.mouth_open = m.open;
+  obs.mouth_bounds_px = m.bounds_px;
+  obs.mouth_outline = m.outline_mask;
+  const double aspect = m.width > 0 ? m.height / m.width : 0.0;
+  obs.aus[5] = {aspect, config_.mouth.pucker_min_aspect, int(m.au16), m.au16_intensity};
+  obs.aus[6] = {m.width, config_.mouth.stretch_width, int(m.au20), m.au20_intensity};
+  obs.aus[7] = {m.height, config_.mouth.jaw_drop_height, int(m.au26), m.au26_intensity};
+  obs.timings.mouth_us = us_since(t);
+
+  t = Clock::now();
+  const double k = config_.canonical_es_px / es;
+  const bool norm = config_.normalise_illumination;
+  const double crows = 0.5 * (wrinkle_score(bgr, obs.regions.left_crows_feet, k, norm) +
+                              wrinkle_score(bgr, obs.regions.right_crows_feet, k, norm));
+  const std::array<double, kWrinkleDetectorCount> scores{wrinkle_score(bgr, obs.regions.forehead, k, norm),
+                                                         wrinkle_score(bgr, obs.regions.brow, k, norm),
+                                                         wrinkle_score(bgr, obs.regions.nose, k, norm), crows, crows};
+  for (std::size_t i = 0; i < kWrinkleDetectorCount; ++i) {
+    auto& d = wrinkles_[i];
+    if (!d.initialised()) {
+      if (profile_detectors_)
+        d = WrinkleDetector((*profile_detectors_)[i].threshold, (*profile_detectors_)[i].c, config_.wrinkle_beta,
+                            config_.wrinkle_interval_frames);
+      else {
+        // The first tracked frame is the neutral one: its score is the residual wrinkling.
+        const double c = config_.wrinkle_c_per_neutral * scores[i];
+        d = WrinkleDetector(scores[i] + c, c, config_.wrinkle_beta, config_.wrinkle_interval_frames);
+      }
+    }
+    const double threshold = d.threshold();
+    const bool active = d.push(scores[i]);
+    const float intensity = threshold > 0 ? float(std::clamp((scores[i] - threshold) / threshold, 0.0, 1.0)) : 0.f;
+    obs.aus[kDetectorAu[i]] = {scores[i], threshold, active ? 1 : 0, intensity};
+  }
+  obs.timings.wrinkles_us = us_since(t);
+}
+
+Observation FaceTracker::track(const cv::Mat& bgr, uint64_t timestamp_ns) {
+  const auto t0 = Clock::now();
+  Observation obs;
+  obs.timestamp_ns = timestamp_ns;
+  if (bgr.empty() || bgr.type() != CV_8UC3 || bgr.cols < 16 || bgr.rows < 16) {
+    obs.status = TrackStatus::BadFrame;
+    obs.timings.total_us = us_since(t0);
+    return obs;
+  }
+  try {
+    if (!templates_.valid() && !cold_start(bgr, obs)) {
+      obs.status = TrackStatus::Searching;
+    } else if (locate_eyes(bgr, obs)) {
+      obs.found = true;
+      obs.status = TrackStatus::Tracked;
+      have_last_ = true;
+      last_left_ = obs.left_eye_px;
+      last_right_ = obs.right_eye_px;
+      lost_frames_ = 0;
+      measure(bgr, obs);
+    } else {
+      obs.status = TrackStatus::Lost;
+      obs.confidence = 0;
+      ++lost_frames_;
+    }
+  } catch (const cv::Exception&) {
+    // OpenCV rejects some degenerate geometry (e.g. a window thinner than a template);
+    // that is a lost frame, not a failure of the caller.
+    obs = Observation{};
+    obs.timestamp_ns = timestamp_ns;
+    obs.status = TrackStatus::Lost;
+    ++lost_frames_;
+  }
+  obs.timings.total_us = us_since(t0);
+  return obs;
+}
+
+}  // namespace faceover::tracker
