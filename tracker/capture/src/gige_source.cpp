@@ -1,7 +1,524 @@
+// GigE Vision cameras (and Aravis' in-process Fake_N cameras) through Aravis 0.8.
+//
+// Life cycle: connect() opens the device by id, applies the requested settings, creates a
+// stream with a pool of OpenOptions::buffer_count buffers and starts acquisition. read()
+// pops buffers; when none arrives for the loss timeout, or the heartbeat thread reports
+// "control-lost", the device is declared lost and torn down, and later read() calls
+// reconnect with exponential back-off.
+#include <arv.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstring>
+#include <deque>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "faceover/capture/convert.h"
+#include "faceover/capture/gige.h"
 #include "faceover/support/error.h"
 #include "sources.h"
-namespace faceover::capture::detail {
-std::unique_ptr<Source> open_gige_source(const SourceSpec& spec, const OpenOptions&) {
-  throw Error("capture spec '" + spec.text + "': gige sources are not built yet");
+
+namespace faceover::capture {
+namespace detail {
+namespace {
+
+struct FormatPair {
+  PixelFormat ours;
+  ArvPixelFormat arv;
+};
+constexpr FormatPair kFormats[] = {
+    {PixelFormat::Mono8, ARV_PIXEL_FORMAT_MONO_8},
+    {PixelFormat::BayerRG8, ARV_PIXEL_FORMAT_BAYER_RG_8},
+    {PixelFormat::BayerGB8, ARV_PIXEL_FORMAT_BAYER_GB_8},
+    {PixelFormat::BayerGR8, ARV_PIXEL_FORMAT_BAYER_GR_8},
+    {PixelFormat::BayerBG8, ARV_PIXEL_FORMAT_BAYER_BG_8},
+    {PixelFormat::Rgb8, ARV_PIXEL_FORMAT_RGB_8_PACKED},
+    {PixelFormat::Bgr8, ARV_PIXEL_FORMAT_BGR_8_PACKED},
+    {PixelFormat::Yuv422, ARV_PIXEL_FORMAT_YUV_422_PACKED},
+    {PixelFormat::Yuyv, ARV_PIXEL_FORMAT_YUV_422_YUYV_PACKED},
+};
+
+std::optional<PixelFormat> from_arv(ArvPixelFormat format) {
+  for (const auto& pair : kFormats)
+    if (pair.arv == format) return pair.ours;
+  return std::nullopt;
 }
-}  // namespace faceover::capture::detail
+
+std::optional<ArvPixelFormat> to_arv(PixelFormat format) {
+  for (const auto& pair : kFormats)
+    if (pair.ours == format) return pair.arv;
+  return std::nullopt;
+}
+
+// Owns a GError and turns it into text.
+struct GErrorHolder {
+  GError* error = nullptr;
+  ~GErrorHolder() { g_clear_error(&error); }
+  GError** out() {
+    g_clear_error(&error);
+    return &error;
+  }
+  explicit operator bool() const { return error != nullptr; }
+  std::string message() const { return error != nullptr ? std::string(error->message) : std::string(); }
+};
+
+uint64_t realtime_now_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<uint64_t>(ts.tv_sec) * 1'000'000'000ULL + static_cast<uint64_t>(ts.tv_nsec);
+}
+
+// Aravis has stamped buffers with g_get_real_time() (CLOCK_REALTIME) in 0.8 and with the
+// monotonic clock elsewhere; the two differ by decades, so the nearer clock is the one.
+uint64_t system_timestamp_to_monotonic(uint64_t system_ns, uint64_t popped_mono_ns) {
+  if (system_ns == 0) return popped_mono_ns;
+  const uint64_t real_now = realtime_now_ns();
+  const uint64_t mono_now = monotonic_now_ns();
+  const auto distance = [](uint64_t a, uint64_t b) { return a > b ? a - b : b - a; };
+  uint64_t mono = 0;
+  if (distance(system_ns, real_now) < distance(system_ns, mono_now)) {
+    const uint64_t offset = real_now - mono_now;
+    if (system_ns <= offset) return popped_mono_ns;
+    mono = system_ns - offset;
+  } else {
+    mono = system_ns;
+  }
+  // A receive time after we popped it, or seconds before, means the stamp is not usable.
+  if (mono > popped_mono_ns || popped_mono_ns - mono > 2'000'000'000ULL) return popped_mono_ns;
+  return mono;
+}
+
+class GigeSource final : public Source {
+ public:
+  GigeSource(const SourceSpec& spec, const OpenOptions& options) : spec_(spec), options_(options) {
+    if (spec_.target.rfind("Fake_", 0) == 0) enable_fake_interface();
+    connect();  // throws: the first open must succeed
+  }
+
+  ~GigeSource() override {
+    disconnect(/*device_gone=*/false);
+    for (auto& reaper : reapers_) reaper.thread.join();
+  }
+
+  std::optional<Frame> read(std::chrono::milliseconds timeout) override {
+    const uint64_t deadline = monotonic_now_ns() + to_ns(timeout);
+    if (state_ != SourceState::Streaming) {
+      try_reconnect(deadline);
+      if (state_ != SourceState::Streaming) return std::nullopt;
+    }
+    for (;;) {
+      const uint64_t now = monotonic_now_ns();
+      if (control_lost_.load() || now - last_buffer_ns_ > loss_timeout_ns_) {
+        declare_lost();
+        return std::nullopt;
+      }
+      if (now >= deadline) return std::nullopt;
+      // Never sleep past the moment the device would count as lost.
+      const uint64_t wake = std::min<uint64_t>(deadline, last_buffer_ns_ + loss_timeout_ns_ + 1000000);
+      const uint64_t wait_us = std::max<uint64_t>(1000, (wake - now) / 1000);
+      ArvBuffer* buffer = arv_stream_timeout_pop_buffer(stream_, wait_us);
+      if (buffer == nullptr) continue;
+      const uint64_t popped_ns = monotonic_now_ns();
+      last_buffer_ns_ = popped_ns;
+      std::optional<Frame> frame = take(buffer, popped_ns);
+      arv_stream_push_buffer(stream_, buffer);
+      if (frame) return frame;
+    }
+  }
+
+  bool end_of_stream() const override { return false; }
+  SourceState state() const override { return state_; }
+  SourceCounters counters() const override { return counters_; }
+  SourceInfo info() const override { return info_; }
+
+  void reconfigure(const StreamSettings& settings) override {
+    if (state_ != SourceState::Streaming)
+      throw Error("gige source '" + device_id_ + "': cannot reconfigure while the camera is " +
+                  std::string(source_state_name(state_)));
+    StreamSettings merged = spec_.settings;
+    if (settings.width_px) merged.width_px = settings.width_px;
+    if (settings.height_px) merged.height_px = settings.height_px;
+    if (settings.fps) merged.fps = settings.fps;
+    if (settings.format) merged.format = settings.format;
+    stop_stream();
+    try {
+      apply_settings(merged);
+    } catch (...) {
+      start_stream();  // keep streaming with whatever the device accepted
+      throw;
+    }
+    spec_.settings = merged;  // a reconnect re-applies these
+    start_stream();
+  }
+
+  ArvCamera* camera() const { return camera_; }
+
+ private:
+  static uint64_t to_ns(std::chrono::milliseconds ms) {
+    return static_cast<uint64_t>(std::max<int64_t>(0, ms.count())) * 1'000'000ULL;
+  }
+
+  static void enable_fake_interface() {
+    static std::once_flag once;
+    std::call_once(once, [] { arv_enable_interface("Fake"); });
+  }
+
+  // The id of the first GigE Vision camera on the network ("gige:" with no id).
+  static std::string first_gige_device() {
+    arv_update_device_list();
+    const unsigned n = arv_get_n_devices();
+    for (unsigned i = 0; i < n; ++i) {
+      const char* protocol = arv_get_device_protocol(i);
+      const char* id = arv_get_device_id(i);
+      if (protocol != nullptr && id != nullptr && std::strcmp(protocol, "GigEVision") == 0) return id;
+    }
+    return {};
+  }
+
+  std::string where() const {
+    return "gige source '" + (device_id_.empty() ? spec_.text : device_id_) + "'";
+  }
+
+  void connect() {
+    if (device_id_.empty()) {
+      device_id_ = spec_.target.empty() ? first_gige_device() : spec_.target;
+      if (device_id_.empty()) throw Error("capture spec '" + spec_.text + "': no GigE Vision camera found");
+    }
+    GErrorHolder err;
+    ArvCamera* camera = arv_camera_new(device_id_.c_str(), err.out());
+    if (camera == nullptr || err) {
+      if (camera != nullptr) g_object_unref(camera);
+      throw Error(where() + ": cannot open the camera" + (err ? ": " + err.message() : std::string()));
+    }
+    camera_ = camera;
+    ArvDevice* device = arv_camera_get_device(camera_);
+    if (ARV_IS_GV_DEVICE(device)) {
+      // Packet sockets need CAP_NET_RAW and do not see loopback traffic reliably; the
+      // standard UDP socket works everywhere once its buffer holds a whole frame.
+      arv_gv_device_set_stream_options(ARV_GV_DEVICE(device), ARV_GV_STREAM_OPTION_PACKET_SOCKET_DISABLED);
+    }
+    control_lost_ = false;
+    control_lost_handler_ = g_signal_connect(device, "control-lost", G_CALLBACK(&GigeSource::on_control_lost), this);
+    try {
+      GErrorHolder mode_err;
+      arv_camera_set_acquisition_mode(camera_, ARV_ACQUISITION_MODE_CONTINUOUS, mode_err.out());
+      apply_settings(spec_.settings);
+      start_stream();
+    } catch (...) {
+      disconnect(false);
+      throw;
+    }
+    state_ = SourceState::Streaming;
+  }
+
+  static void on_control_lost(ArvDevice*, gpointer self) {
+    static_cast<GigeSource*>(self)->control_lost_ = true;
+  }
+
+  void apply_settings(const StreamSettings& settings) {
+    GErrorHolder err;
+    std::optional<PixelFormat> wanted = settings.format;
+    const auto current = from_arv(arv_camera_get_pixel_format(camera_, err.out()));
+    if (err) throw Error(where() + ": cannot read PixelFormat: " + err.message());
+    if (!wanted && !current) wanted = first_supported_format();
+    if (wanted) {
+      const auto arv = to_arv(*wanted);
+      if (!arv || !format_offered(*arv))
+        throw Error(where() + ": setting 'format': the camera does not offer " +
+                    std::string(pixel_format_name(*wanted)) + " (offers: " + offered_formats() + ")");
+      arv_camera_set_pixel_format(camera_, *arv, err.out());
+      if (err) throw Error(where() + ": setting 'format' " + std::string(pixel_format_name(*wanted)) +
+                           " refused: " + err.message());
+    }
+    if (settings.width_px || settings.height_px) {
+      gint wmin = 0, wmax = 0, hmin = 0, hmax = 0;
+      arv_camera_get_width_bounds(camera_, &wmin, &wmax, err.out());
+      if (!err) arv_camera_get_height_bounds(camera_, &hmin, &hmax, err.out());
+      if (err) throw Error(where() + ": cannot read the size bounds: " + err.message());
+      const int width = settings.width_px.value_or(0), height = settings.height_px.value_or(0);
+      if (width < wmin || width > wmax)
+        throw Error(where() + ": setting 'width' " + std::to_string(width) + " is outside " +
+                    std::to_string(wmin) + ".." + std::to_string(wmax));
+      if (height < hmin || height > hmax)
+        throw Error(where() + ": setting 'height' " + std::to_string(height) + " is outside " +
+                    std::to_string(hmin) + ".." + std::to_string(hmax));
+      if (arv_camera_is_region_offset_available(camera_, nullptr)) {
+        arv_camera_set_region(camera_, 0, 0, width, height, err.out());
+      } else {
+        arv_camera_set_integer(camera_, "Width", width, err.out());
+        if (!err) arv_camera_set_integer(camera_, "Height", height, err.out());
+      }
+      if (err) throw Error(where() + ": setting 'width'/'height' " + std::to_string(width) + "x" +
+                           std::to_string(height) + " refused: " + err.message());
+    }
+    if (settings.fps) {
+      if (!arv_camera_is_frame_rate_available(camera_, nullptr))
+        throw Error(where() + ": setting 'fps': the camera has no frame-rate control");
+      double fmin = 0.0, fmax = 0.0;
+      arv_camera_get_frame_rate_bounds(camera_, &fmin, &fmax, err.out());
+      if (!err && (*settings.fps < fmin || *settings.fps > fmax))
+        throw Error(where() + ": setting 'fps' " + std::to_string(*settings.fps) + " is outside " +
+                    std::to_string(fmin) + ".." + std::to_string(fmax));
+      arv_camera_set_frame_rate(camera_, *settings.fps, err.out());
+      if (err) throw Error(where() + ": setting 'fps' refused: " + err.message());
+    }
+  }
+
+  bool format_offered(ArvPixelFormat format) const {
+    guint n = 0;
+    gint64* formats = arv_camera_dup_available_pixel_formats(camera_, &n, nullptr);
+    bool found = false;
+    for (guint i = 0; i < n; ++i) found = found || static_cast<ArvPixelFormat>(formats[i]) == format;
+    g_free(formats);
+    return found;
+  }
+
+  std::optional<PixelFormat> first_supported_format() const {
+    guint n = 0;
+    gint64* formats = arv_camera_dup_available_pixel_formats(camera_, &n, nullptr);
+    std::optional<PixelFormat> result;
+    for (guint i = 0; i < n && !result; ++i) result = from_arv(static_cast<ArvPixelFormat>(formats[i]));
+    g_free(formats);
+    return result;
+  }
+
+  std::string offered_formats() const {
+    guint n = 0;
+    const char** names = arv_camera_dup_available_pixel_formats_as_strings(camera_, &n, nullptr);
+    std::string text;
+    for (guint i = 0; i < n; ++i) text += (i ? ", " : "") + std::string(names[i] ? names[i] : "?");
+    g_free(names);
+    return text.empty() ? "none" : text;
+  }
+
+  void start_stream() {
+    GErrorHolder err;
+    ArvStream* stream = arv_camera_create_stream(camera_, nullptr, nullptr, err.out());
+    if (stream == nullptr || err)
+      throw Error(where() + ": cannot create the stream" + (err ? ": " + err.message() : std::string()));
+    stream_ = stream;
+    if (ARV_IS_GV_STREAM(stream_)) {
+      // The default socket buffer (rmem_default) is smaller than one 512x512 frame, so on
+      // the standard socket whole frames are lost; AUTO sizes it to the payload.
+      g_object_set(stream_, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_AUTO, nullptr);
+    }
+    const guint payload = arv_camera_get_payload(camera_, err.out());
+    if (err || payload == 0) throw Error(where() + ": cannot read the payload size" +
+                                         (err ? ": " + err.message() : std::string()));
+    for (uint32_t i = 0; i < std::max<uint32_t>(2, options_.buffer_count); ++i)
+      arv_stream_push_buffer(stream_, arv_buffer_new(payload, nullptr));
+
+    gint x = 0, y = 0, width = 0, height = 0;
+    arv_camera_get_region(camera_, &x, &y, &width, &height, nullptr);
+    info_.width_px = width;
+    info_.height_px = height;
+    info_.format = from_arv(arv_camera_get_pixel_format(camera_, nullptr)).value_or(PixelFormat{});
+    info_.fps = arv_camera_is_frame_rate_available(camera_, nullptr) ? arv_camera_get_frame_rate(camera_, nullptr) : 0.0;
+    const char* vendor = arv_camera_get_vendor_name(camera_, nullptr);
+    const char* model = arv_camera_get_model_name(camera_, nullptr);
+    info_.description = "gige:" + device_id_ + " (" + (vendor ? vendor : "?") + " " + (model ? model : "?") + ")";
+    // A slow camera must not count as lost between two of its frames.
+    const double period_ns = info_.fps > 0.0 ? 1e9 / info_.fps : 0.0;
+    loss_timeout_ns_ = std::max<uint64_t>(to_ns(options_.loss_timeout), static_cast<uint64_t>(3.0 * period_ns));
+
+    arv_camera_start_acquisition(camera_, err.out());
+    if (err) throw Error(where() + ": cannot start acquisition: " + err.message());
+    last_buffer_ns_ = monotonic_now_ns();
+    offsets_.clear();
+  }
+
+  void stop_stream() {
+    if (camera_ != nullptr && stream_ != nullptr) arv_camera_stop_acquisition(camera_, nullptr);
+    if (stream_ != nullptr) g_clear_object(&stream_);
+  }
+
+  void disconnect(bool device_gone) {
+    if (camera_ == nullptr) return;
+    ArvDevice* device = arv_camera_get_device(camera_);
+    if (control_lost_handler_ != 0 && device != nullptr) g_signal_handler_disconnect(device, control_lost_handler_);
+    control_lost_handler_ = 0;
+    if (!device_gone) {
+      arv_camera_stop_acquisition(camera_, nullptr);
+      g_clear_object(&stream_);
+      g_clear_object(&camera_);
+      return;
+    }
+    // Finalizing a GigE device whose camera is gone blocks for seconds (GVCP retries to
+    // release control, heartbeat thread join). Do it on a thread of its own so read()
+    // reports the loss at once; the destructor joins these threads.
+    reap_finished();
+    auto done = std::make_shared<std::atomic<bool>>(false);
+    ArvStream* stream = std::exchange(stream_, nullptr);
+    ArvCamera* camera = std::exchange(camera_, nullptr);
+    reapers_.push_back(Reaper{std::thread([stream, camera, done] {
+                                if (stream != nullptr) g_object_unref(stream);
+                                if (camera != nullptr) g_object_unref(camera);
+                                done->store(true);
+                              }),
+                              done});
+  }
+
+  void reap_finished() {
+    for (auto it = reapers_.begin(); it != reapers_.end();) {
+      if (it->done->load()) {
+        it->thread.join();
+        it = reapers_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+
+  void declare_lost() {
+    state_ = SourceState::Lost;
+    ++counters_.losses;
+    backoff_ns_ = to_ns(options_.reconnect_backoff_initial);
+    next_attempt_ns_ = monotonic_now_ns() + backoff_ns_;
+    disconnect(/*device_gone=*/true);
+  }
+
+  void try_reconnect(uint64_t deadline_ns) {
+    const uint64_t now = monotonic_now_ns();
+    if (now < next_attempt_ns_) {
+      const uint64_t until = std::min(deadline_ns, next_attempt_ns_);
+      if (until > now) std::this_thread::sleep_for(std::chrono::nanoseconds(until - now));
+      if (monotonic_now_ns() < next_attempt_ns_) return;
+    }
+    state_ = SourceState::Reconnecting;
+    try {
+      connect();
+      ++counters_.reconnects;
+      sequence_base_ = next_sequence_;  // keep our sequence strictly increasing
+      have_last_id_ = false;
+    } catch (const Error&) {
+      state_ = SourceState::Reconnecting;
+      backoff_ns_ = std::min(backoff_ns_ * 2, to_ns(options_.reconnect_backoff_max));
+      next_attempt_ns_ = monotonic_now_ns() + backoff_ns_;
+    }
+  }
+
+  // Converts one popped buffer; nullopt for a buffer that is not delivered.
+  std::optional<Frame> take(ArvBuffer* buffer, uint64_t popped_ns) {
+    const ArvBufferStatus status = arv_buffer_get_status(buffer);
+    if (status != ARV_BUFFER_STATUS_SUCCESS) {
+      ++counters_.frames_incomplete;
+      if (!options_.deliver_incomplete || status != ARV_BUFFER_STATUS_MISSING_PACKETS) return std::nullopt;
+    }
+    track_sequence(arv_buffer_get_frame_id(buffer));
+
+    const auto format = from_arv(arv_buffer_get_image_pixel_format(buffer));
+    const int width = arv_buffer_get_image_width(buffer);
+    const int height = arv_buffer_get_image_height(buffer);
+    size_t size = 0;
+    const auto* data = static_cast<const uint8_t*>(arv_buffer_get_image_data(buffer, &size));
+    if (!format || data == nullptr) {
+      ++counters_.frames_incomplete;
+      return std::nullopt;
+    }
+    Frame frame;
+    try {
+      convert_to_bgr(*format, data, size, width, height, 0, frame.bgr);
+    } catch (const Error&) {
+      ++counters_.frames_incomplete;  // a payload that does not match its own header
+      return std::nullopt;
+    }
+    frame.source_format = *format;
+    frame.source_width_px = width;
+    frame.source_height_px = height;
+    frame.source_stride_bytes = packed_row_bytes(*format, width);
+    frame.sequence = current_sequence_;
+    frame.status = status == ARV_BUFFER_STATUS_SUCCESS ? FrameStatus::Ok : FrameStatus::Incomplete;
+    frame.timestamp_ns = map_timestamp(arv_buffer_get_timestamp(buffer),
+                                       system_timestamp_to_monotonic(arv_buffer_get_system_timestamp(buffer), popped_ns));
+    ++counters_.frames_delivered;
+    return frame;
+  }
+
+  // GVSP frame ids are 16 bit (1..65535, 0 is never used) on GigE Vision 1.x; longer ids
+  // (GEV 2 extended ids, the Fake interface) just never wrap in practice.
+  void track_sequence(uint64_t id) {
+    if (!have_last_id_) {
+      current_sequence_ = sequence_base_;
+    } else if (id > last_id_) {
+      counters_.frames_missing += id - last_id_ - 1;
+      current_sequence_ += id - last_id_;
+    } else if (last_id_ >= 0xF000 && last_id_ <= 0xFFFF && id < 0x1000) {
+      const uint64_t step = (0xFFFF - last_id_) + id;  // wrap skips 0
+      counters_.frames_missing += step - 1;
+      current_sequence_ += step;
+    } else {
+      current_sequence_ += 1;  // the device restarted its counter
+    }
+    have_last_id_ = true;
+    last_id_ = id;
+    next_sequence_ = current_sequence_ + 1;
+  }
+
+  // The device's clock has the right spacing, the host's receive time the right epoch:
+  // offset = min over recent frames of (receive - device), the least-delayed frame.
+  uint64_t map_timestamp(uint64_t device_ns, uint64_t receive_mono_ns) {
+    if (device_ns == 0) return receive_mono_ns;
+    const int64_t sample = static_cast<int64_t>(receive_mono_ns) - static_cast<int64_t>(device_ns);
+    offsets_.push_back(sample);
+    if (offsets_.size() > kOffsetWindow) offsets_.pop_front();
+    if (!offsets_.empty() && offsets_.size() >= 2) {
+      // A jump (device clock reset) leaves the old minimum far from the new samples.
+      const int64_t previous_min = *std::min_element(offsets_.begin(), offsets_.end() - 1);
+      if (std::llabs(sample - previous_min) > 1'000'000'000LL) offsets_.assign(1, sample);
+    }
+    const int64_t offset = *std::min_element(offsets_.begin(), offsets_.end());
+    const int64_t mapped = static_cast<int64_t>(device_ns) + offset;
+    if (mapped <= 0 || static_cast<uint64_t>(mapped) > receive_mono_ns) return receive_mono_ns;
+    return static_cast<uint64_t>(mapped);
+  }
+
+  static constexpr std::size_t kOffsetWindow = 128;
+
+  SourceSpec spec_;
+  OpenOptions options_;
+  std::string device_id_;
+  ArvCamera* camera_ = nullptr;
+  ArvStream* stream_ = nullptr;
+  gulong control_lost_handler_ = 0;
+  std::atomic<bool> control_lost_{false};
+  SourceState state_ = SourceState::Reconnecting;
+  SourceCounters counters_;
+  SourceInfo info_;
+  uint64_t loss_timeout_ns_ = 500'000'000ULL;
+  uint64_t last_buffer_ns_ = 0;
+  uint64_t backoff_ns_ = 0;
+  uint64_t next_attempt_ns_ = 0;
+  bool have_last_id_ = false;
+  uint64_t last_id_ = 0;
+  uint64_t sequence_base_ = 0;
+  uint64_t current_sequence_ = 0;
+  uint64_t next_sequence_ = 0;
+  std::deque<int64_t> offsets_;
+  struct Reaper {
+    std::thread thread;
+    std::shared_ptr<std::atomic<bool>> done;
+  };
+  std::vector<Reaper> reapers_;
+};
+
+}  // namespace
+
+std::unique_ptr<Source> open_gige_source(const SourceSpec& spec, const OpenOptions& options) {
+  return std::make_unique<GigeSource>(spec, options);
+}
+
+ArvCamera* gige_camera(Source& source) {
+  auto* gige = dynamic_cast<GigeSource*>(&source);
+  return gige != nullptr ? gige->camera() : nullptr;
+}
+
+}  // namespace detail
+
+ArvCamera* aravis_camera(Source& source) { return detail::gige_camera(source); }
+
+}  // namespace faceover::capture

@@ -1,0 +1,8 @@
+# Capture tests: one file per tracker/capture/src file. gige_source_test spawns Aravis'
+# fake GigE camera (arv-fake-gv-camera-0.8, package aravis-tools) on 127.0.0.1.
+foreach(name frame spec convert source file_source gige_source v4l2_source capture_thread)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cpp)
+    faceover_test(capture_${name}_test SOURCES ${name}_test.cpp
+      LIBS faceover::capture opencv_imgproc opencv_imgcodecs opencv_videoio PkgConfig::ARAVIS Threads::Threads)
+  endif()
+endforeach()
