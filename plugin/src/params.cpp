@@ -16,6 +16,9 @@ const VspParamInfo kParams[kParamCount] = {
    "live: capture and tracking on their own threads, the newest frame wins; "
    "lockstep: one file frame per tick, deterministic (offline, tests).",
    0, 0, 0, "live", VSP_PARAM_FLAG_RESTART, 0},
+  {kSize, VSP_PARAM_STRING, "camera_colourspace", "Camera colour space",
+   "OCIO colour space of the face camera's 8-bit video in the host's config (for the feedback layer).",
+   0, 0, 0, "srgb_texture", VSP_PARAM_FLAG_RESTART, 0},
   {kSize, VSP_PARAM_STRING, "profile", "Actor profile",
    "Path of the actor profile JSON (eye templates, neutral head, thresholds); "
    "empty = calibrate on the first tracked frame.",
@@ -51,22 +54,25 @@ bool one_of(const std::string& v, std::initializer_list<const char*> allowed, st
   return false;
 }
 
+const VspParamInfo& at(ParamId id) { return kParams[static_cast<uint32_t>(id)]; }
+
 }  // namespace
 
 const VspParamInfo* param_table() { return kParams; }
 
 Settings Settings::defaults() {
   Settings s;
-  s.camera = kParams[0].default_string;
-  s.camera_sync = kParams[1].default_string;
-  s.profile = kParams[2].default_string;
-  s.layer_mode = kParams[3].default_string;
-  s.overlay_opacity = kParams[4].default_value;
-  s.osc_target = kParams[5].default_string;
-  s.fap_file = kParams[6].default_string;
-  s.blink = kParams[7].default_value != 0;
-  s.idle_noise = kParams[8].default_value;
-  s.loss_hold_s = kParams[9].default_value;
+  s.camera = at(ParamId::Camera).default_string;
+  s.camera_sync = at(ParamId::CameraSync).default_string;
+  s.camera_colourspace = at(ParamId::CameraColourspace).default_string;
+  s.profile = at(ParamId::Profile).default_string;
+  s.layer_mode = at(ParamId::LayerMode).default_string;
+  s.overlay_opacity = at(ParamId::OverlayOpacity).default_value;
+  s.osc_target = at(ParamId::OscTarget).default_string;
+  s.fap_file = at(ParamId::FapFile).default_string;
+  s.blink = at(ParamId::Blink).default_value != 0;
+  s.idle_noise = at(ParamId::IdleNoise).default_value;
+  s.loss_hold_s = at(ParamId::LossHold).default_value;
   return s;
 }
 
@@ -117,6 +123,7 @@ VspResult apply_param(Settings& s, uint32_t index, const VspParamValue& value, s
       if (!one_of(text, {"live", "lockstep"}, error, info.name)) return VSP_ERR_OUT_OF_RANGE;
       s.camera_sync = text;
       break;
+    case ParamId::CameraColourspace: s.camera_colourspace = text; break;
     case ParamId::Profile: s.profile = text; break;
     case ParamId::LayerMode:
       if (!one_of(text, {"transparent", "feedback"}, error, info.name)) return VSP_ERR_OUT_OF_RANGE;

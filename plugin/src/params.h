@@ -13,6 +13,7 @@ namespace faceover::plugin {
 enum class ParamId : uint32_t {
   Camera = 0,       // indices into the table, in table order
   CameraSync,
+  CameraColourspace,
   Profile,
   LayerMode,
   OverlayOpacity,
@@ -32,6 +33,7 @@ inline constexpr uint32_t kParamCount = static_cast<uint32_t>(ParamId::Count);
 struct Settings {
   std::string camera;          // capture spec ("" = no camera)
   std::string camera_sync;     // "live" | "lockstep"
+  std::string camera_colourspace;  // OCIO space of the camera's 8-bit video
   std::string profile;         // actor profile JSON path ("" = calibrate on first frame)
   std::string layer_mode;      // "transparent" | "feedback"
   double overlay_opacity = 1;  // 0..1, feedback layer alpha

@@ -1,17 +1,247 @@
 #include "pipeline.h"
 
-namespace faceover::plugin {
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <optional>
+#include <thread>
 
-struct Pipeline::Impl {
-  Settings settings;
+#include <opencv2/imgproc.hpp>
+
+#include "chain_adapter.h"
+#include "faceover/capture/source.h"
+#include "faceover/colour/colour.h"
+#include "faceover/support/timecode.h"
+#include "faceover/tracker/tracker.h"
+#include "instance.h"
+
+namespace faceover::plugin {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The tracker's result as the host thread needs it: the chain input plus the
+// feedback picture (already drawn), if the layer shows it.
+struct Tracked {
+  faceover::tracker::Observation obs;
+  uint64_t sequence = 0;
+  cv::Mat feedback_bgr;
 };
 
-Pipeline::Pipeline(const VspInstanceDesc&, const Settings& settings) : impl_(std::make_unique<Impl>()) {
-  impl_->settings = settings;
+}  // namespace
+
+struct Pipeline::Impl {
+  VspInstanceDesc desc{};
+  Settings settings;
+  std::mutex settings_mutex;  // layer_mode/opacity may change while the worker runs
+
+  std::optional<faceover::colour::Processor> to_working;  // camera video -> working space
+  std::unique_ptr<ChainAdapter> chain;
+
+  // lockstep
+  std::unique_ptr<faceover::capture::Source> source;
+  std::unique_ptr<faceover::tracker::FaceTracker> tracker;
+  bool source_failed_logged = false;
+
+  // live
+  std::thread worker;
+  std::atomic<bool> stop{false};
+  std::mutex latest_mutex;
+  std::optional<Tracked> latest;  // newest tracked frame, for the layer
+
+  cv::Mat feedback;  // the picture the layer shows (BGR8), kept between ticks
+  cv::Mat scratch_rgb;
+
+  bool wants_feedback() {
+    std::lock_guard<std::mutex> lock(settings_mutex);
+    return settings.layer_mode == "feedback";
+  }
+
+  std::unique_ptr<faceover::tracker::FaceTracker> make_tracker() {
+    std::optional<faceover::tracker::ActorProfile> profile;
+    if (!settings.profile.empty()) profile = faceover::tracker::ActorProfile::load(settings.profile);
+    return std::make_unique<faceover::tracker::FaceTracker>(faceover::tracker::TrackerConfig{}, std::move(profile));
+  }
+
+  Tracked track(const faceover::capture::Frame& frame) {
+    Tracked t;
+    t.obs = tracker->track(frame.bgr, frame.timestamp_ns);
+    t.sequence = frame.sequence;
+    if (wants_feedback()) {
+      t.feedback_bgr = frame.bgr.clone();
+      tracker->draw_feedback(t.feedback_bgr, t.obs);
+    }
+    chain->push(t.obs, t.sequence, tracker->neutral_eye_separation_px());
+    return t;
+  }
+
+  // Live mode: capture runs on CaptureThread's own thread; this worker opens it (so a
+  // slow GigE discovery never blocks the host), then tracks the newest frame forever.
+  void run_live() {
+    using namespace std::chrono_literals;
+    std::unique_ptr<faceover::capture::CaptureThread> capture;
+    auto backoff = 200ms;
+    std::string last_error;
+    while (!stop) {
+      if (!capture) {
+        try {
+          auto c = std::make_unique<faceover::capture::CaptureThread>(settings.camera);
+          c->start();
+          capture = std::move(c);
+          host_log(VSP_LOG_INFO, "faceover: camera '" + settings.camera + "' open");
+          backoff = 200ms;
+        } catch (const std::exception& e) {
+          if (last_error != e.what()) host_log(VSP_LOG_ERROR, std::string("faceover: camera: ") + e.what());
+          last_error = e.what();
+          for (auto waited = 0ms; waited < backoff && !stop; waited += 20ms) std::this_thread::sleep_for(20ms);
+          backoff = std::min(backoff * 2, std::chrono::milliseconds(5000));
+          continue;
+        }
+      }
+      auto frame = capture->wait_latest(50ms);
+      if (!frame) {
+        const auto st = capture->stats();
+        if (st.state == faceover::capture::CaptureState::Failed ||
+            st.state == faceover::capture::CaptureState::Ended) {
+          host_log(st.state == faceover::capture::CaptureState::Failed ? VSP_LOG_ERROR : VSP_LOG_INFO,
+                   "faceover: camera '" + settings.camera + "' " +
+                       std::string(faceover::capture::capture_state_name(st.state)) +
+                       (st.last_error.empty() ? "" : ": " + st.last_error));
+          capture.reset();
+          // A file that ended stays ended; a failed device is retried with back-off.
+          if (st.state == faceover::capture::CaptureState::Ended) break;
+        }
+        continue;
+      }
+      Tracked t = track(*frame);
+      std::lock_guard<std::mutex> lock(latest_mutex);
+      latest = std::move(t);
+    }
+  }
+
+  // Lockstep mode: one file frame per tick on the host's thread.
+  void step_lockstep() {
+    if (!source) {
+      if (source_failed_logged) return;
+      try {
+        source = faceover::capture::Source::open(settings.camera);
+      } catch (const std::exception& e) {
+        host_log(VSP_LOG_ERROR, std::string("faceover: camera: ") + e.what());
+        source_failed_logged = true;
+        return;
+      }
+    }
+    if (source->end_of_stream()) return;
+    std::optional<faceover::capture::Frame> frame;
+    try {
+      frame = source->read(std::chrono::milliseconds(0));
+    } catch (const std::exception& e) {
+      host_log(VSP_LOG_ERROR, std::string("faceover: camera: ") + e.what());
+      source.reset();
+      source_failed_logged = true;
+      return;
+    }
+    if (!frame) return;
+    Tracked t = track(*frame);
+    if (!t.feedback_bgr.empty()) feedback = std::move(t.feedback_bgr);
+  }
+
+  // The feedback picture, fitted into the lower-right of the layer at 40 % of its height,
+  // converted from display-referred video into the working space by OCIO, premultiplied.
+  void draw_layer(VspLayer& layer) {
+    double opacity;
+    {
+      std::lock_guard<std::mutex> lock(settings_mutex);
+      if (settings.layer_mode != "feedback") return;
+      opacity = settings.overlay_opacity;
+    }
+    if (feedback.empty() || !to_working || opacity <= 0) return;
+    const int lw = static_cast<int>(layer.width), lh = static_cast<int>(layer.height);
+    const double scale = std::min(0.4 * lh / feedback.rows, 0.5 * lw / feedback.cols);
+    const int w = std::max(1, static_cast<int>(feedback.cols * scale));
+    const int h = std::max(1, static_cast<int>(feedback.rows * scale));
+    const int margin = std::max(0, std::min(lw, lh) / 40);
+    const int x0 = std::max(0, lw - w - margin), y0 = std::max(0, lh - h - margin);
+    cv::Mat resized;
+    cv::resize(feedback, resized, cv::Size(w, h), 0, 0, cv::INTER_AREA);
+    cv::cvtColor(resized, scratch_rgb, cv::COLOR_BGR2RGB);
+    cv::Mat rgbf;
+    scratch_rgb.convertTo(rgbf, CV_32FC3, 1.0 / 255.0);
+    to_working->apply(reinterpret_cast<float*>(rgbf.data), rgbf.cols, rgbf.rows, 3, static_cast<std::ptrdiff_t>(rgbf.step));
+    const float a = static_cast<float>(opacity);
+    for (int y = 0; y < h && y0 + y < lh; ++y) {
+      float* dst = reinterpret_cast<float*>(static_cast<char*>(layer.pixels) + (y0 + y) * layer.row_bytes) + 4 * x0;
+      const float* src = rgbf.ptr<float>(y);
+      for (int x = 0; x < w && x0 + x < lw; ++x) {
+        dst[4 * x + 0] = src[3 * x + 0] * a;
+        dst[4 * x + 1] = src[3 * x + 1] * a;
+        dst[4 * x + 2] = src[3 * x + 2] * a;
+        dst[4 * x + 3] = a;
+      }
+    }
+  }
+};
+
+Pipeline::Pipeline(const VspInstanceDesc& desc, const Settings& settings) : impl_(std::make_unique<Impl>()) {
+  Impl& p = *impl_;
+  p.desc = desc;
+  p.settings = settings;
+  const faceover::FrameRate rate{desc.rate_num, desc.rate_den, desc.drop_frame != 0};
+  p.chain = std::make_unique<ChainAdapter>(rate, settings);
+  try {
+    const auto config = faceover::colour::ColourConfig::load(host_ocio_config());
+    const std::string working = host_working_space().empty() ? config.working_space() : host_working_space();
+    p.to_working = config.processor(settings.camera_colourspace, working);
+  } catch (const std::exception& e) {
+    host_log(VSP_LOG_ERROR, std::string("faceover: the feedback layer is off: ") + e.what());
+  }
+  if (settings.camera.empty()) return;
+  try {
+    p.tracker = p.make_tracker();
+  } catch (const std::exception& e) {
+    host_log(VSP_LOG_ERROR, std::string("faceover: tracker: ") + e.what());
+    return;
+  }
+  if (settings.camera_sync == "live") p.worker = std::thread([&p] { p.run_live(); });
 }
-Pipeline::~Pipeline() = default;
-void Pipeline::update_live_settings(const Settings& settings) { impl_->settings = settings; }
-uint32_t Pipeline::latency_frames() const { return 0; }
-VspResult Pipeline::process(const VspTick&, VspLayer&, VspFaceFrame&) { return VSP_OK; }
+
+Pipeline::~Pipeline() {
+  impl_->stop = true;
+  if (impl_->worker.joinable()) impl_->worker.join();
+  try {
+    impl_->chain->finish();
+  } catch (const std::exception& e) {
+    host_log(VSP_LOG_ERROR, std::string("faceover: ") + e.what());
+  }
+}
+
+void Pipeline::update_live_settings(const Settings& settings) {
+  std::lock_guard<std::mutex> lock(impl_->settings_mutex);
+  impl_->settings.layer_mode = settings.layer_mode;
+  impl_->settings.overlay_opacity = settings.overlay_opacity;
+}
+
+uint32_t Pipeline::latency_frames() const { return impl_->chain->latency_frames(); }
+
+VspResult Pipeline::process(const VspTick& tick, VspLayer& layer, VspFaceFrame& face) {
+  Impl& p = *impl_;
+  if (p.tracker) {
+    if (p.settings.camera_sync == "lockstep") {
+      p.step_lockstep();
+    } else {
+      std::optional<Tracked> t;
+      {
+        std::lock_guard<std::mutex> lock(p.latest_mutex);
+        t.swap(p.latest);
+      }
+      if (t && !t->feedback_bgr.empty()) p.feedback = std::move(t->feedback_bgr);
+    }
+  }
+  p.chain->tick(tick, face);
+  p.draw_layer(layer);
+  return VSP_OK;
+}
 
 }  // namespace faceover::plugin

@@ -4,7 +4,9 @@
 #include <vsp/vsp_plugin.h>
 
 #include <cmath>
+#include <chrono>
 #include <mutex>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -132,6 +134,10 @@ TEST_F(PluginEntry, FailsTransparentAndStampsTheTick) {
     EXPECT_EQ(face.timecode.rate_num, 25u);
     EXPECT_EQ(face.struct_size, sizeof face);
   }
+  // Live mode opens the camera on the plugin's own thread, so the log line comes
+  // asynchronously; the ticks above never waited for it.
+  for (int i = 0; i < 300 && !sink_.contains("/nonexistent/faceover.mp4"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   EXPECT_TRUE(sink_.contains("/nonexistent/faceover.mp4")) << "the camera failure names the file";
   api->destroy(inst);
   api->unload();
