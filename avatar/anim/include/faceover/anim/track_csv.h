@@ -1,0 +1,32 @@
+// faceover/anim/track_csv.h — the tracker's CSV (faceover-track output) as TrackSamples.
+//
+// The header must begin with exactly these columns (more may follow, and are ignored):
+//   frame,found,left_eye_x,left_eye_y,right_eye_x,right_eye_y,yaw_deg,pitch_deg,roll_deg,
+//   mouth_width,mouth_height,au2,au4,au6,au9,au12,au16,au20,au26
+// Angles are degrees with MPEG-4 signs; found and the AU columns are 0/1 (AUs may be
+// fractions 0..1). Rows with found = 0 may leave the other columns empty.
+// The sample's source_sequence is the frame column; source_timestamp_ns is
+// frame × frame duration at the given rate (the CSV carries no capture clock).
+//
+// Errors: faceover::Error "<file>:<line>: column <name>: <what>".
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "faceover/anim/track_sample.h"
+#include "faceover/support/timecode.h"
+
+namespace faceover::anim {
+
+struct TrackRow {
+  long long frame = 0;
+  TrackSample sample;
+};
+
+[[nodiscard]] std::vector<TrackRow> parse_track_csv(const std::string& text, const std::string& source,
+                                                    const faceover::FrameRate& rate);
+[[nodiscard]] std::vector<TrackRow> read_track_csv(const std::filesystem::path& path, const faceover::FrameRate& rate);
+
+}  // namespace faceover::anim
