@@ -81,16 +81,18 @@ if(FACEOVER_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  # faceover_test(<target> SOURCES ... LIBS ...): one gtest binary, one ctest per TEST().
+  # faceover_test(<target> SOURCES ... LIBS ... [PROPERTIES prop value ...]): one gtest
+  # binary, one ctest per TEST(); PROPERTIES are set on every discovered test (e.g. a
+  # FIXTURES_REQUIRED or RESOURCE_LOCK).
   function(faceover_test target)
-    cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+    cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;PROPERTIES" ${ARGN})
     add_executable(${target} ${ARG_SOURCES})
     target_link_libraries(${target} PRIVATE faceover_build_flags GTest::gtest GTest::gtest_main ${ARG_LIBS})
     target_compile_definitions(${target} PRIVATE
       FACEOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       FACEOVER_BINARY_DIR="${PROJECT_BINARY_DIR}"
       FACEOVER_DATA_CACHE="${PROJECT_SOURCE_DIR}/.cache")
-    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ${ARG_PROPERTIES})
   endfunction()
   add_subdirectory(tests)
 endif()
