@@ -104,6 +104,24 @@ bool FaceTracker::locate_eyes(const cv::Mat& bgr, Observation& obs) {
       es_guess = neutral_.eye_separation_px;
       window = cv::Rect(0, 0, bgr.cols, bgr.rows);
       max_change = std::max(max_change, 0.5);
+    } else {
+      // Templates but nothing else (a profile without a neutral head) and no face from
+      // the cascades: the whole frame, at eye separations from 1× to ~4× the templates'.
+      window = cv::Rect(0, 0, bgr.cols, bgr.rows);
+      max_change = std::max(max_change, 0.5);
+      PairScoring scoring = config_.scoring;
+      scoring.max_separation_change = max_change;
+      std::optional<EyePair> best;
+      std::vector<EyeCandidate> lefts, rights;
+      for (double g = tes; g <= 4.5 * tes && g <= bgr.cols; g *= 1.5) {
+        scoring.expected_separation_px = g;
+        match_eyes(bgr, templates_, {window, tes / g, 4, config_.min_quality, config_.subpixel}, lefts, rights);
+        const auto pair = best_pair(lefts, rights, {}, scoring);
+        if (pair && (!best || pair->score > best->score)) {
+          best = pair;
+          es_guess = cv::norm(pair->left.centre_px - pair->right.centre_px);
+        }
+      }
     }
     lost_search = true;
   }

@@ -23,7 +23,7 @@ struct HeadSides {
 };
 
 struct HeadSideScan {
-  double forehead_offset_per_es = 0.45;
+  double forehead_offset_per_es = 0.7;
   double max_half_width_per_es = 1.6;
   int max_gap_px = 2;
 };

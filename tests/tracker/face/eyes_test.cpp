@@ -1,0 +1,167 @@
+#include "faceover/tracker/eyes.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "faceover/support/error.h"
+#include "faceover/tracker/pose.h"
+#include "synthetic_face.h"
+
+namespace faceover::tracker {
+namespace {
+
+using testing::DrawnFace;
+
+EyeCandidate cand(double x, double y, double q) { return {{x, y}, q}; }
+
+TEST(PairScoring, LevelPairAtExpectedDistanceWithNoseScoresBest) {
+  PairScoring s;
+  s.expected_separation_px = 60;
+  const auto level = score_pair(cand(260, 150, 0.9), cand(200, 150, 0.9), 1.0, s);
+  const auto slanted = score_pair(cand(260, 165, 0.9), cand(200, 150, 0.9), 1.0, s);
+  const auto too_far = score_pair(cand(275, 150, 0.9), cand(200, 150, 0.9), 1.0, s);
+  const auto no_nose = score_pair(cand(260, 150, 0.9), cand(200, 150, 0.9), 0.0, s);
+  const auto poor = score_pair(cand(260, 150, 0.5), cand(200, 150, 0.5), 1.0, s);
+  ASSERT_TRUE(level && slanted && too_far && no_nose && poor);
+  EXPECT_GT(*level, *slanted);
+  EXPECT_GT(*level, *too_far);
+  EXPECT_GT(*level, *no_nose);
+  EXPECT_GT(*level, *poor);
+  // The score's terms, by hand, for the level pair: 1·0.9 − 1·0 − 1.5·0 + 0.5·1 = 1.4.
+  EXPECT_NEAR(*level, 1.4, 1e-12);
+  // Slanted: dy/d = 15/61.85; 0.9 − 1.5·0.2425 − |61.85 − 60|/60 + 0.5.
+  const double d = std::hypot(60.0, 15.0);
+  EXPECT_NEAR(*slanted, 0.9 - 1.5 * 15 / d - (d - 60) / 60 + 0.5, 1e-12);
+}
+
+TEST(PairScoring, ImpossiblePairsAreRejected) {
+  PairScoring s;
+  s.expected_separation_px = 60;
+  EXPECT_FALSE(score_pair(cand(200, 150, 0.9), cand(260, 150, 0.9), 1, s));  // left eye on the image left
+  EXPECT_FALSE(score_pair(cand(300, 150, 0.9), cand(200, 150, 0.9), 1, s));  // 100 px: +67 %
+  EXPECT_FALSE(score_pair(cand(260, 190, 0.9), cand(200, 150, 0.9), 1, s));  // slope 0.67
+}
+
+TEST(PairScoring, BestPairPicksTheTrueEyesAmongDistractors) {
+  // Right-eye candidates: the true eye and a brow-like distractor with a higher match.
+  const std::vector<EyeCandidate> rights{cand(200, 150, 0.80), cand(205, 128, 0.85)};
+  const std::vector<EyeCandidate> lefts{cand(260, 151, 0.82), cand(320, 150, 0.95)};
+  PairScoring s;
+  s.expected_separation_px = 60;
+  const auto best = best_pair(lefts, rights, [](cv::Point2d, cv::Point2d) { return 1.0; }, s);
+  ASSERT_TRUE(best);
+  EXPECT_EQ(best->left.centre_px, cv::Point2d(260, 151));
+  EXPECT_EQ(best->right.centre_px, cv::Point2d(200, 150));
+}
+
+TEST(PairScoring, SkinBetweenComesFromTheStripBetweenTheEyes) {
+  cv::Mat mask(100, 200, CV_8UC1, cv::Scalar(0));
+  mask(cv::Rect(80, 40, 40, 20)).setTo(255);  // skin only around the middle
+  EXPECT_NEAR(skin_between_eyes(mask, {0, 0}, {140, 50}, {60, 50}), 1.0, 1e-9);
+  EXPECT_NEAR(skin_between_eyes(mask, {0, 0}, {140, 20}, {60, 20}), 0.0, 1e-9);
+  // The same strip through a mask placed elsewhere in the frame.
+  EXPECT_NEAR(skin_between_eyes(mask, {100, 100}, {240, 150}, {160, 150}), 1.0, 1e-9);
+}
+
+TEST(ResponsePeaks, FindsSeparatedMaximaBestFirstWithSubpixelRefinement) {
+  cv::Mat r(30, 40, CV_32FC1, cv::Scalar(0));
+  // A parabola peak at x = 10.3 sampled at 9, 10, 11; a lower peak at (30, 20).
+  for (int x = 9; x <= 11; ++x) r.at<float>(5, x) = float(0.9 - 0.1 * (x - 10.3) * (x - 10.3));
+  r.at<float>(20, 30) = 0.7f;
+  const auto peaks = response_peaks(r, 5, 0.5, 3, true);
+  ASSERT_EQ(peaks.size(), 2u);
+  EXPECT_NEAR(peaks[0].centre_px.x, 10.3, 1e-4);
+  EXPECT_NEAR(peaks[0].centre_px.y, 5.0, 1e-9);
+  EXPECT_NEAR(peaks[1].centre_px.x, 30.0, 1e-9);
+  EXPECT_NEAR(peaks[1].quality, 0.7, 1e-6);
+  const auto integer = response_peaks(r, 5, 0.5, 3, false);
+  EXPECT_EQ(integer[0].centre_px, cv::Point2d(10, 5));
+  EXPECT_TRUE(response_peaks(r, 5, 0.95, 3, false).empty());
+}
+
+TEST(EyeMatching, TemplatesCutFromOneFrameFindTheEyesInAShiftedFrame) {
+  DrawnFace face;
+  const cv::Mat first = face.draw();
+  const EyeTemplates t = cut_eye_templates(first, face.left_eye(), face.right_eye(), 40.0);
+  ASSERT_TRUE(t.valid());
+  EXPECT_EQ(t.left.cols, 25);  // 0.6 × 40, odd
+  face.head_centre += cv::Point2d(7, -4);
+  const cv::Mat moved = face.draw();
+  std::vector<EyeCandidate> lefts, rights;
+  EyeSearch search{cv::Rect(100, 80, 200, 120), 40.0 / 60.0, 4, 0.45, false};
+  match_eyes(moved, t, search, lefts, rights);
+  ASSERT_FALSE(lefts.empty());
+  ASSERT_FALSE(rights.empty());
+  const auto best = best_pair(lefts, rights, [](cv::Point2d, cv::Point2d) { return 1.0; }, PairScoring{60});
+  ASSERT_TRUE(best);
+  EXPECT_NEAR(best->left.centre_px.x, face.left_eye().x, 1.6);
+  EXPECT_NEAR(best->left.centre_px.y, face.left_eye().y, 1.6);
+  EXPECT_NEAR(best->right.centre_px.x, face.right_eye().x, 1.6);
+  EXPECT_NEAR(best->right.centre_px.y, face.right_eye().y, 1.6);
+}
+
+TEST(EyeMatching, RollOfARotatedDrawnFaceHasTheRotationsSign) {
+  DrawnFace face;
+  const EyeTemplates t = cut_eye_templates(face.draw(), face.left_eye(), face.right_eye(), 40.0);
+  for (double deg : {-8.0, 8.0}) {
+    face.roll_deg = deg;
+    const cv::Mat img = face.draw();
+    std::vector<EyeCandidate> lefts, rights;
+    match_eyes(img, t, {cv::Rect(100, 70, 200, 150), 40.0 / 60.0, 4, 0.4, true}, lefts, rights);
+    PairScoring s;
+    s.expected_separation_px = 60;
+    const auto best = best_pair(lefts, rights, [](cv::Point2d, cv::Point2d) { return 1.0; }, s);
+    ASSERT_TRUE(best) << deg;
+    PoseFeatures f;
+    f.left_eye_px = best->left.centre_px;
+    f.right_eye_px = best->right.centre_px;
+    EXPECT_NEAR(roll_rad(f), deg * M_PI / 180.0, 2.0 * M_PI / 180.0) << deg;
+  }
+}
+
+TEST(EyeMatching, BadInputGivesNoCandidates) {
+  DrawnFace face;
+  const EyeTemplates t = cut_eye_templates(face.draw(), face.left_eye(), face.right_eye());
+  std::vector<EyeCandidate> lefts{cand(1, 1, 1)}, rights;
+  match_eyes(cv::Mat(), t, {cv::Rect(0, 0, 10, 10)}, lefts, rights);
+  EXPECT_TRUE(lefts.empty());
+  match_eyes(cv::Mat(50, 50, CV_8UC1, cv::Scalar(0)), t, {cv::Rect(0, 0, 50, 50)}, lefts, rights);
+  EXPECT_TRUE(lefts.empty());
+  match_eyes(face.draw(), t, {cv::Rect(500, 500, 10, 10)}, lefts, rights);  // outside the frame
+  EXPECT_TRUE(lefts.empty());
+  match_eyes(face.draw(), t, {cv::Rect(100, 100, 8, 8)}, lefts, rights);  // smaller than a template
+  EXPECT_TRUE(lefts.empty());
+  EXPECT_FALSE(cut_eye_templates(face.draw(), {2, 2}, {1, 2}).valid());          // eyes 1 px apart
+  EXPECT_FALSE(cut_eye_templates(face.draw(), {399, 150}, {340, 150}).valid());  // patch leaves the frame
+}
+
+TEST(EyeRefinement, MovesToTheDarkIris) {
+  DrawnFace face;
+  const cv::Mat img = face.draw();
+  const cv::Point2d rough = face.left_eye() + cv::Point2d(5, -4);
+  const cv::Point2d refined = refine_eye_centre(img, rough, 60);
+  EXPECT_NEAR(refined.x, face.left_eye().x, 1.5);
+  EXPECT_NEAR(refined.y, face.left_eye().y, 1.5);
+}
+
+TEST(CascadeEyeDetector, MissingCascadesThrowAnErrorNamingTheFile) {
+  try {
+    CascadeEyeDetector d("/nonexistent/cascades");
+    FAIL() << "no exception";
+  } catch (const faceover::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/cascades/haarcascade_frontalface_default.xml"),
+              std::string::npos);
+  }
+}
+
+TEST(CascadeEyeDetector, NoFaceInABlankOrOddFrame) {
+  CascadeEyeDetector d;
+  EXPECT_FALSE(d.detect(cv::Mat(240, 320, CV_8UC3, cv::Scalar(128, 128, 128))));
+  EXPECT_FALSE(d.detect(cv::Mat()));
+  EXPECT_FALSE(d.detect(cv::Mat(240, 320, CV_8UC1, cv::Scalar(0))));
+  EXPECT_FALSE(d.detect(cv::Mat(10, 10, CV_8UC3, cv::Scalar(0))));
+}
+
+}  // namespace
+}  // namespace faceover::tracker
