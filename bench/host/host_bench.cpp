@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <string>
 
 #include "faceover/colour/colour.h"
 #include "faceover/host/composite.h"
@@ -96,18 +97,26 @@ void BM_OcioDisplayView(benchmark::State& state) {
 }
 BENCHMARK(BM_OcioDisplayView)->Unit(benchmark::kMillisecond);
 
+// Arg 0: compression (ExrCompression value); arg 1: OpenEXR worker threads.
 void BM_WriteExrTwoParts(benchmark::State& state) {
+  const auto compression = static_cast<ExrCompression>(state.range(0));
+  set_exr_thread_count(static_cast<int>(state.range(1)));
+  state.SetLabel(std::string(exr_compression_name(compression)) + ", " + std::to_string(state.range(1)) + " threads");
   const fs::path d = scratch();
   const ImageRGBA layer = make_layer();
   ImageRGBA comp(kW, kH);
   composite_over(layer, ImageRGBA(kW, kH, 0.18f, 0.18f, 0.18f, 1.0f), comp);
   const FrameRecord rec = make_record();
   const auto chroma = chromaticities_for("lin_rec709");
-  for (auto _ : state) write_frame_exr(d / "frame.exr", comp, layer, rec, chroma);
+  for (auto _ : state) write_frame_exr(d / "frame.exr", comp, layer, rec, chroma, compression);
   state.counters["MB"] = static_cast<double>(fs::file_size(d / "frame.exr")) / 1e6;
   fs::remove_all(d);
 }
-BENCHMARK(BM_WriteExrTwoParts)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WriteExrTwoParts)
+    ->Unit(benchmark::kMillisecond)
+    ->ArgsProduct({{static_cast<int>(ExrCompression::none), static_cast<int>(ExrCompression::zips),
+                    static_cast<int>(ExrCompression::zip), static_cast<int>(ExrCompression::piz)},
+                   {0, 2}});
 
 void BM_SidecarAppend(benchmark::State& state) {
   const fs::path d = scratch();
@@ -122,7 +131,9 @@ void BM_SidecarAppend(benchmark::State& state) {
 BENCHMARK(BM_SidecarAppend)->Unit(benchmark::kMicrosecond);
 
 // Composite + display/view + EXR pair + sidecar line: the host side of one tick.
+// As vshost runs it by default: ZIP, OpenEXR on two worker threads.
 void BM_HostTick(benchmark::State& state) {
+  set_exr_thread_count(2);
   const fs::path d = scratch();
   const ImageRGBA layer = make_layer();
   const ImageRGBA plate(kW, kH, 0.18f, 0.18f, 0.18f, 1.0f);

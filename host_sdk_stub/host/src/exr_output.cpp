@@ -12,6 +12,7 @@
 #include <OpenEXR/ImfPartType.h>
 #include <OpenEXR/ImfStandardAttributes.h>
 #include <OpenEXR/ImfStringAttribute.h>
+#include <OpenEXR/ImfThreading.h>
 #include <OpenEXR/ImfTimeCode.h>
 #include <Imath/half.h>
 
@@ -38,12 +39,23 @@ std::vector<half> to_half(const ImageRGBA& image) {
   return out;
 }
 
+Imf::Compression to_imf(ExrCompression c) {
+  switch (c) {
+    case ExrCompression::none: return Imf::NO_COMPRESSION;
+    case ExrCompression::rle: return Imf::RLE_COMPRESSION;
+    case ExrCompression::zips: return Imf::ZIPS_COMPRESSION;
+    case ExrCompression::zip: return Imf::ZIP_COMPRESSION;
+    case ExrCompression::piz: return Imf::PIZ_COMPRESSION;
+  }
+  return Imf::ZIP_COMPRESSION;
+}
+
 Imf::Header make_header(int w, int h, const char* part_name, const FrameRecord& record,
-                        const std::optional<Chromaticities>& chroma) {
+                        const std::optional<Chromaticities>& chroma, ExrCompression compression) {
   Imf::Header header(w, h);
   header.setName(part_name);
   header.setType(Imf::SCANLINEIMAGE);
-  header.compression() = Imf::ZIP_COMPRESSION;
+  header.compression() = to_imf(compression);
   for (const char* c : {"R", "G", "B", "A"}) header.channels().insert(c, Imf::Channel(Imf::HALF));
 
   const FrameRate& rate = record.timecode.rate;
@@ -118,6 +130,26 @@ std::optional<Chromaticities> chromaticities_for(const std::string& colourspace)
   return std::nullopt;
 }
 
+ExrCompression parse_exr_compression(const std::string& name) {
+  for (auto c : {ExrCompression::none, ExrCompression::rle, ExrCompression::zips, ExrCompression::zip, ExrCompression::piz}) {
+    if (name == exr_compression_name(c)) return c;
+  }
+  throw Error("EXR compression '" + name + "': expected none, rle, zips, zip or piz");
+}
+
+const char* exr_compression_name(ExrCompression c) {
+  switch (c) {
+    case ExrCompression::none: return "none";
+    case ExrCompression::rle: return "rle";
+    case ExrCompression::zips: return "zips";
+    case ExrCompression::zip: return "zip";
+    case ExrCompression::piz: return "piz";
+  }
+  return "unknown";
+}
+
+void set_exr_thread_count(int threads) { Imf::setGlobalThreadCount(threads < 0 ? 0 : threads); }
+
 std::string exr_frame_name(uint64_t tick_index) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "frame_%06llu.exr", static_cast<unsigned long long>(tick_index));
@@ -125,7 +157,8 @@ std::string exr_frame_name(uint64_t tick_index) {
 }
 
 void write_frame_exr(const std::filesystem::path& path, const ImageRGBA& composite, const ImageRGBA& layer,
-                     const FrameRecord& record, const std::optional<Chromaticities>& chromaticities) {
+                     const FrameRecord& record, const std::optional<Chromaticities>& chromaticities,
+                     ExrCompression compression) {
   if (composite.width_px != layer.width_px || composite.height_px != layer.height_px) {
     throw Error("EXR '" + path.string() + "': composite and layer sizes differ");
   }
@@ -133,8 +166,8 @@ void write_frame_exr(const std::filesystem::path& path, const ImageRGBA& composi
   const int h = composite.height_px;
   const std::vector<half> comp = to_half(composite);
   const std::vector<half> lay = to_half(layer);
-  const Imf::Header headers[2] = {make_header(w, h, "composite", record, chromaticities),
-                                  make_header(w, h, "avatar", record, chromaticities)};
+  const Imf::Header headers[2] = {make_header(w, h, "composite", record, chromaticities, compression),
+                                  make_header(w, h, "avatar", record, chromaticities, compression)};
   write_file_atomic_with(path, [&](const std::filesystem::path& tmp) {
     try {
       Imf::MultiPartOutputFile file(tmp.c_str(), headers, 2);

@@ -2,6 +2,7 @@
 
 #include <charconv>
 
+#include "faceover/host/exr_output.h"
 #include "faceover/support/error.h"
 
 namespace faceover::host {
@@ -58,6 +59,7 @@ colour
   --view NAME               OCIO view (default: the display's first)
 output
   --out DIR                 write DIR/frame_%06d.exr and DIR/faces.jsonl
+  --exr-compression C       none, rle, zips, zip (default) or piz (all lossless)
   --preview FILE            write an 8-bit display-referred preview video (.mp4, .avi)
   --log-level LEVEL         error, warning, info (default) or debug
   --help, --version
@@ -117,6 +119,13 @@ HostOptions parse_host_options(const std::vector<std::string>& args) {
       o.view = value();
     } else if (flag == "--out") {
       o.out_dir = value();
+    } else if (flag == "--exr-compression") {
+      o.exr_compression = value();
+      try {
+        (void)parse_exr_compression(o.exr_compression);
+      } catch (const Error& e) {
+        throw Error("--exr-compression: " + std::string(e.what()));
+      }
     } else if (flag == "--preview") {
       o.preview_path = value();
     } else if (flag == "--log-level") {

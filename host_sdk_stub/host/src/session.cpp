@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <thread>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -97,7 +98,9 @@ RunSummary run_session(const HostOptions& options, const colour::ColourConfig& c
       throw Error("--out '" + out_dir.string() + "': cannot create the directory" + (ec ? ": " + ec.message() : ""));
     }
     sidecar.emplace(out_dir / "faces.jsonl");
+    set_exr_thread_count(static_cast<int>(std::thread::hardware_concurrency()));
   }
+  const ExrCompression compression = parse_exr_compression(options.exr_compression);
   const auto chroma = chromaticities_for(colour.working_space);
   if (options.out_dir && !chroma) {
     logger.warning("no known chromaticities for working space '" + colour.working_space +
@@ -165,7 +168,7 @@ RunSummary run_session(const HostOptions& options, const colour::ColourConfig& c
     composite_over(used_layer, plate_frame, composite);
 
     if (options.out_dir) {
-      write_frame_exr(out_dir / exr_frame_name(tick.tick_index), composite, used_layer, record, chroma);
+      write_frame_exr(out_dir / exr_frame_name(tick.tick_index), composite, used_layer, record, chroma, compression);
       sidecar->append(record, tick.host_time_ns);
     }
     if (to_display) {

@@ -191,6 +191,20 @@ TEST(ExrOutput, WrittenAtomicallyWithNothingLeftBehind) {
   fs::remove_all(d);
 }
 
+TEST(ExrOutput, CompressionIsSelectable) {
+  const fs::path path = temp_dir() / "piz.exr";
+  ImageRGBA im(8, 8, 0.5f, 0.25f, 0.125f, 1.0f);
+  write_frame_exr(path, im, im, record_at("00:00:00:00", "25"), std::nullopt, parse_exr_compression("piz"));
+  Imf::MultiPartInputFile file(path.c_str());
+  EXPECT_EQ(file.header(0).compression(), Imf::PIZ_COMPRESSION);
+  EXPECT_EQ(file.header(1).compression(), Imf::PIZ_COMPRESSION);
+  int w = 0, h = 0;
+  EXPECT_FLOAT_EQ(read_part(file, 0, w, h)[1], 0.25f);  // lossless
+  EXPECT_EQ(exr_compression_name(ExrCompression::zips), std::string("zips"));
+  EXPECT_THROW(parse_exr_compression("dwaa"), Error);
+  fs::remove(path);
+}
+
 TEST(ExrOutput, ChromaticitiesOfKnownWorkingSpaces) {
   const auto ap1 = chromaticities_for("ACEScg");
   ASSERT_TRUE(ap1.has_value());

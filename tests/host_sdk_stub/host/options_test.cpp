@@ -35,7 +35,7 @@ TEST(Options, EveryFlag) {
       {"--plugin", "p.so", "--param", "a=1", "--param", "b=x", "--fps", "29.97df", "--timecode", "01:00:00;00",
        "--frames", "7", "--realtime", "--plate", "bg.png", "--plate-colourspace", "rec709_camera", "--width", "640",
        "--height", "360", "--ocio-config", "c.ocio", "--working-space", "acescg", "--display", "HD-SDI Rec.709",
-       "--view", "Rec.1886", "--out", "o", "--preview", "p.mp4", "--log-level", "debug", "--list-params"});
+       "--view", "Rec.1886", "--out", "o", "--preview", "p.mp4", "--log-level", "debug", "--list-params", "--exr-compression", "piz"});
   EXPECT_EQ(o.params, (std::vector<std::string>{"a=1", "b=x"}));
   EXPECT_TRUE(o.rate.drop_frame);
   EXPECT_EQ(o.start.to_string(), "01:00:00;00");
@@ -53,6 +53,7 @@ TEST(Options, EveryFlag) {
   EXPECT_EQ(*o.preview_path, "p.mp4");
   EXPECT_EQ(o.log_level, LogLevel::debug);
   EXPECT_TRUE(o.list_params);
+  EXPECT_EQ(o.exr_compression, "piz");
   EXPECT_EQ(parse_host_options({"--plugin", "p", "--fps", "59.94df"}).frames, 60u);
 }
 
@@ -65,6 +66,8 @@ TEST(Options, UsageErrorsNameTheFlag) {
   EXPECT_NE(error_of({"--plugin", "p", "--frames", "1x"}).find("--frames '1x'"), std::string::npos);
   EXPECT_NE(error_of({"--plugin", "p", "--width", "64"}).find("--width and --height go together"), std::string::npos);
   EXPECT_NE(error_of({"--plugin", "p", "--log-level", "loud"}).find("--log-level 'loud'"), std::string::npos);
+  EXPECT_NE(error_of({"--plugin", "p", "--exr-compression", "dwaa"}).find("--exr-compression: EXR compression 'dwaa'"),
+            std::string::npos);
   // A dropped drop-frame label does not exist.
   const std::string dropped = error_of({"--plugin", "p", "--fps", "29.97df", "--timecode", "00:01:00;00"});
   EXPECT_NE(dropped.find("--timecode '00:01:00;00' at 29.97 DF"), std::string::npos) << dropped;

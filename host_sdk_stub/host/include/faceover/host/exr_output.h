@@ -4,7 +4,8 @@
 //   part 0 "composite": R, G, B, A half, the scene-linear composite in the working space;
 //   part 1 "avatar":    R, G, B, A half, the plugin's layer (premultiplied fill + alpha
 //                        key); all zero when the plugin failed that tick.
-// ZIP compression, scanline images, data window = display window = the output size.
+// ZIP compression by default (vshost --exr-compression picks another lossless codec),
+// scanline images, data window = display window = the output size.
 // Both parts carry the same standard attributes (timeCode and chromaticities must
 // be identical across parts by the multi-part rules):
 //   timeCode         Imf::TimeCode from Timecode::to_smpte_bcd() (drop-frame flag set
@@ -51,6 +52,17 @@ struct Chromaticities {
 /// nullopt if unknown.
 std::optional<Chromaticities> chromaticities_for(const std::string& colourspace);
 
+/// Lossless codecs worth choosing between (speed vs size); DWAA is lossy and left out.
+enum class ExrCompression { none = 1, rle, zips, zip, piz };
+
+/// "none", "rle", "zips", "zip", "piz" → the codec; throws faceover::Error listing them.
+ExrCompression parse_exr_compression(const std::string& name);
+const char* exr_compression_name(ExrCompression c);
+
+/// Lets OpenEXR compress line blocks on `threads` worker threads (process-wide, 0 =
+/// on the calling thread only). vshost sets it to the number of cores.
+void set_exr_thread_count(int threads);
+
 /// Everything the file for one tick records.
 struct FrameRecord {
   uint64_t tick_index = 0;
@@ -66,6 +78,7 @@ std::string exr_frame_name(uint64_t tick_index);
 /// Writes the two-part file at `path` atomically. `composite` and `layer` must have
 /// the same size. `chromaticities` nullopt: attribute omitted.
 void write_frame_exr(const std::filesystem::path& path, const ImageRGBA& composite, const ImageRGBA& layer,
-                     const FrameRecord& record, const std::optional<Chromaticities>& chromaticities);
+                     const FrameRecord& record, const std::optional<Chromaticities>& chromaticities,
+                     ExrCompression compression = ExrCompression::zip);
 
 }  // namespace faceover::host
