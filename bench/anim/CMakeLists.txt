@@ -1,0 +1,3 @@
+# Animation chain per-tick costs: whole tick, and each stage. docs/performance/anim.md.
+add_executable(bench_anim anim_bench.cpp)
+target_link_libraries(bench_anim PRIVATE faceover_build_flags faceover::anim benchmark::benchmark)
