@@ -43,7 +43,8 @@ BuiltAvatar build_avatar(const Head& generic, const Markup& markup, const render
 BuiltAvatar build_avatar_package(const BuildFiles& files, const BuildOptions& options, const Progress& progress) {
   const colour::ColourConfig cfg = colour::ColourConfig::resolve(files.ocio_config);
   const Markup markup = load_markup(files.markup);
-  say(progress, "mark-up: " + files.markup.string() + " (" + std::to_string(marked_fdps().size()) + " points per photo)");
+  say(progress, "mark-up: " + files.markup.string() + " (" + std::to_string(front_marked_fdps().size()) + " front, " +
+                    std::to_string(side_marked_fdps().size()) + " side points)");
   cfg.require_colour_space(markup.colour_space);
   const render::Image front = load_photo(files.front, markup.colour_space, cfg);
   const render::Image side = load_photo(files.side, markup.colour_space, cfg);

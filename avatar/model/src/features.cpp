@@ -35,18 +35,29 @@ FeaturePoints feature_points(const Markup& markup, const Head& generic, const st
     return glm::vec2(k * -s.y + pr.offset_y, k * s.x);
   };
   const auto& ears = ear_fdps();
-  for (const auto& id : marked_fdps()) {
-    const glm::vec2 f = F.at(id);
-    const glm::vec2 yz = side_yz(id);
-    const bool ear = std::find(ears.begin(), ears.end(), id) != ears.end();
-    out.photo_space[id] = ear ? glm::vec3(f.x, yz.x, yz.y) : glm::vec3(f.x, -f.y, yz.y);
-  }
-  // The left side mirrors the right about the midline.
+  const auto& side_only = side_only_fdps();
+  auto in = [](const std::vector<std::string>& v, const std::string& id) { return std::find(v.begin(), v.end(), id) != v.end(); };
+  // The midline from the front photo's midline points.
   float x0 = 0;
-  for (const auto& id : midline_fdps()) x0 += out.photo_space[id].x;
-  x0 /= static_cast<float>(midline_fdps().size());
-  for (const auto& id : midline_fdps()) out.photo_space[id].x = x0;  // the midline is a plane
-  for (const auto& id : marked_fdps()) {
+  int n0 = 0;
+  for (const auto& id : midline_fdps())
+    if (F.count(id)) {
+      x0 += F.at(id).x;
+      ++n0;
+    }
+  x0 /= static_cast<float>(n0);
+  for (const auto& id : side_marked_fdps()) {
+    const glm::vec2 yz = side_yz(id);
+    if (in(side_only, id)) {
+      out.photo_space[id] = glm::vec3(x0, yz.x, yz.y);
+      continue;
+    }
+    const glm::vec2 f = F.at(id);
+    out.photo_space[id] = in(ears, id) ? glm::vec3(f.x, yz.x, yz.y) : glm::vec3(f.x, -f.y, yz.y);
+  }
+  // The left side mirrors the right about the midline, which is a plane.
+  for (const auto& id : midline_fdps()) out.photo_space[id].x = x0;
+  for (const auto& id : side_marked_fdps()) {
     const auto fid = mpeg4::FdpId::parse(id);
     const std::string partner = mpeg4::mirror(fid).to_string();
     if (partner == id) continue;

@@ -830,7 +830,7 @@ Head generate_generic_head(const GenericHeadOptions& options) {
   put("11.6", Part::Skin, nearest3d({0.0f, 0.0f, -0.2f}));
 
   // Dummy points round the neck, above its cut edge.
-  const float yn = -0.215f;
+  const float yn = kYBottom + 0.004f;
   const Section ns = section_at(yn);
   head.neck_ring = {glm::vec3(ns.rx, yn, -0.008f), glm::vec3(-ns.rx, yn, -0.008f), glm::vec3(0, yn, ns.zf),
                     glm::vec3(0, yn, -ns.zb)};

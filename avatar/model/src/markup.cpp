@@ -1,6 +1,7 @@
 // Photo mark-up: the 39-FDP subset, JSON I/O and validation.
 #include "faceover/model/markup.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -18,7 +19,9 @@ namespace {
 // The face's right-side points that are marked; their left partners are mirrored.
 const std::vector<std::string> kRightFace = {"3.6", "3.12", "3.8", "3.2", "3.4", "4.2", "4.4",
                                              "4.6", "8.4", "9.2", "2.14", "5.4"};
-const std::vector<std::string> kMidline = {"2.1", "2.2", "2.10", "8.1", "8.2", "9.3", "9.15", "11.1", "11.4"};
+const std::vector<std::string> kMidline = {"2.1", "2.2", "8.1", "8.2", "9.3", "9.15", "11.1", "11.4", "11.6"};
+// Marked on the side photo only (x is the midline's): the back of the skull.
+const std::vector<std::string> kSideOnly = {"11.6"};
 const std::vector<std::string> kRightEar = {"10.2", "10.4", "10.6"};
 
 std::string describe(const std::string& id) {
@@ -30,8 +33,9 @@ std::string describe(const std::string& id) {
 
 const std::vector<std::string>& midline_fdps() { return kMidline; }
 const std::vector<std::string>& ear_fdps() { return kRightEar; }
+const std::vector<std::string>& side_only_fdps() { return kSideOnly; }
 
-const std::vector<std::string>& marked_fdps() {
+const std::vector<std::string>& side_marked_fdps() {
   static const std::vector<std::string> v = [] {
     std::vector<std::string> r = kMidline;
     r.insert(r.end(), kRightFace.begin(), kRightFace.end());
@@ -41,9 +45,19 @@ const std::vector<std::string>& marked_fdps() {
   return v;
 }
 
+const std::vector<std::string>& front_marked_fdps() {
+  static const std::vector<std::string> v = [] {
+    std::vector<std::string> r;
+    for (const auto& id : side_marked_fdps())
+      if (std::find(kSideOnly.begin(), kSideOnly.end(), id) == kSideOnly.end()) r.push_back(id);
+    return r;
+  }();
+  return v;
+}
+
 const std::vector<std::string>& conformance_fdps() {
   static const std::vector<std::string> v = [] {
-    std::vector<std::string> r = marked_fdps();
+    std::vector<std::string> r = side_marked_fdps();
     for (const auto& id : kRightFace) r.push_back(mpeg4::mirror(mpeg4::FdpId::parse(id)).to_string());
     for (const auto& id : kRightEar) r.push_back(mpeg4::mirror(mpeg4::FdpId::parse(id)).to_string());
     return r;
@@ -85,12 +99,12 @@ nlohmann::json photo_json(const PhotoMarkup& p) {
   return j;
 }
 
-void check_photo(const PhotoMarkup& p, const std::string& where) {
+void check_photo(const PhotoMarkup& p, const std::vector<std::string>& marked, const std::string& where) {
   if (p.width_px <= 0 || p.height_px <= 0 || p.width_px > 65536 || p.height_px > 65536)
     throw Error(where + ": image size " + std::to_string(p.width_px) + "x" + std::to_string(p.height_px) +
                 " is not a valid size (1..65536 px)");
-  const std::set<std::string> wanted(marked_fdps().begin(), marked_fdps().end());
-  for (const auto& id : marked_fdps())
+  const std::set<std::string> wanted(marked.begin(), marked.end());
+  for (const auto& id : marked)
     if (!p.points_px.count(id)) throw Error(where + ": missing point " + describe(id));
   for (const auto& [id, v] : p.points_px) {
     if (!wanted.count(id)) {
@@ -100,6 +114,8 @@ void check_photo(const PhotoMarkup& p, const std::string& where) {
       if (wanted.count(partner))
         throw Error(where + ": point " + describe(id) + " is on the face's left, which is mirrored from the right: mark " +
                     describe(partner) + " instead");
+      if (std::find(kSideOnly.begin(), kSideOnly.end(), id) != kSideOnly.end())
+        throw Error(where + ": point " + describe(id) + " is marked on the side photo only");
       throw Error(where + ": point " + describe(id) + " is not one of the 39 conformance FDPs (see docs/modelling.md)");
     }
     if (!std::isfinite(v.x) || !std::isfinite(v.y) || v.x < 0 || v.y < 0 || v.x > static_cast<float>(p.width_px) ||
@@ -119,12 +135,17 @@ void check_photo(const PhotoMarkup& p, const std::string& where) {
 
 void validate_markup(const Markup& m, const std::string& source) {
   if (m.colour_space.empty()) throw Error(source + ": colour_space is empty");
-  check_photo(m.front, source + ": front photo");
-  check_photo(m.side, source + ": side photo");
+  check_photo(m.front, front_marked_fdps(), source + ": front photo");
+  check_photo(m.side, side_marked_fdps(), source + ": side photo");
   // Front: the face's right is on the viewer's (image's) left of the midline.
   float x0 = 0;
-  for (const auto& id : kMidline) x0 += m.front.points_px.at(id).x;
-  x0 /= static_cast<float>(kMidline.size());
+  int n0 = 0;
+  for (const auto& id : kMidline)
+    if (m.front.points_px.count(id)) {
+      x0 += m.front.points_px.at(id).x;
+      ++n0;
+    }
+  x0 /= static_cast<float>(n0);
   std::vector<std::string> wrong;
   for (const auto& id : kRightFace)
     if (m.front.points_px.at(id).x >= x0) wrong.push_back(id);
@@ -145,7 +166,7 @@ void validate_markup(const Markup& m, const std::string& source) {
                 "face's left side or a mirrored photo; faceover needs the face's right side, facing the image's right "
                 "(flip the photo horizontally and mark it again)");
   for (const auto& id : kMidline)
-    if (id != "11.4" && m.side.points_px.at(id).x <= ear)
+    if (id != "11.4" && id != "11.6" && m.side.points_px.at(id).x <= ear)
       throw Error(source + ": side photo: midline point " + describe(id) + " is behind the ear");
 }
 

@@ -8,7 +8,8 @@
 //      distance (11.1 to 2.1, the one feature found on both photos) equal on both,
 //      and oy aligns the mid-point of that pair.
 //   2. Face points take x, y from the front photo and z from the side; ear points
-//      take x from the front and y, z from the side.
+//      take x from the front and y, z from the side; the back of the skull (11.6,
+//      side photo only) takes the midline's x and y, z from the side.
 //   3. The face's left points mirror the right ones about the midline x0 (the mean
 //      x of the midline points on the front photo).
 //   4. One uniform scale and a translation (least squares over the 39 points) take

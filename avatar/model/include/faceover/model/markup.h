@@ -4,7 +4,8 @@
 // The conformance uses 39 of the 84 MPEG-4 FDPs (conformance_fdps()): the midline
 // points and the face's right-side points are MARKED, on both photos; the face's
 // left-side points are MIRRORED from the right (paper §2.2), so an operator marks 24
-// points per photo (marked_fdps()). Which 39 and why: docs/modelling.md.
+// points on the side photo and 23 on the front (11.6, the back of the skull, cannot
+// be seen from the front). Which 39 and why: docs/modelling.md.
 //
 // JSON (pixels, origin at the top-left of the image, x right, y down):
 //   {
@@ -49,10 +50,14 @@ struct Markup {
 
 /// The 39 FDPs the conformance uses, in a fixed order.
 const std::vector<std::string>& conformance_fdps();
-/// The 24 of them that are marked on each photo (midline and the face's right side).
-const std::vector<std::string>& marked_fdps();
+/// The 24 marked on the side photo (midline and the face's right side).
+const std::vector<std::string>& side_marked_fdps();
+/// The 23 marked on the front photo (the side's less 11.6).
+const std::vector<std::string>& front_marked_fdps();
 /// The 9 midline FDPs among them.
 const std::vector<std::string>& midline_fdps();
+/// Midline points marked on the side only (11.6): x is the midline's, y and z the side's.
+const std::vector<std::string>& side_only_fdps();
 /// The 3 ear FDPs marked (right ear): x from the front photo, y and z from the side.
 const std::vector<std::string>& ear_fdps();
 
@@ -64,7 +69,7 @@ Markup load_markup(const std::filesystem::path& path);
 std::string markup_to_json(const Markup& markup);
 void save_markup(const std::filesystem::path& path, const Markup& markup);
 
-/// Checks a mark-up: every marked FDP present on both photos and nothing else, every
+/// Checks a mark-up: every marked FDP present on its photos and nothing else, every
 /// point inside its image, sizes positive, the front photo's right-side points on
 /// the image's left of the midline, the side photo facing right (nose in front of
 /// the ear), the forehead (11.1) above the chin (2.1) on both. Throws faceover::Error

@@ -1,0 +1,154 @@
+// The generic head: size, parts, all 84 FDPs, open mouth line, symmetry, unwrap.
+#include <cmath>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "faceover/model/head.h"
+#include "faceover/mpeg4/fdp.h"
+#include "faceover/support/error.h"
+#include "test_heads.h"
+
+namespace faceover::model {
+namespace {
+
+TEST(GenericHead, HasSkinOfThousandsOfVerticesAndSeparateRigidParts) {
+  const Head& h = testing::generic_head();
+  EXPECT_GT(h.part(Part::Skin).mesh.positions.size(), 5000u);
+  for (Part p : {Part::LeftEye, Part::RightEye, Part::UpperTeeth, Part::LowerTeeth, Part::Tongue})
+    EXPECT_GT(h.part(p).mesh.indices.size(), 100u) << part_name(p);
+  EXPECT_NO_THROW(h.validate("generic"));
+  // Every vertex is used by a triangle (mesh files drop unused ones).
+  for (const auto& hp : h.parts) {
+    std::vector<bool> used(hp.mesh.positions.size(), false);
+    for (uint32_t i : hp.mesh.indices) used[i] = true;
+    EXPECT_EQ(std::count(used.begin(), used.end(), false), 0) << part_name(hp.part);
+  }
+}
+
+TEST(GenericHead, LocatesEveryMpeg4Fdp) {
+  const Head& h = testing::generic_head();
+  for (const auto& row : mpeg4::fdp_table()) {
+    const std::string id = row.id.to_string();
+    ASSERT_TRUE(h.fdps.count(id)) << id;
+    const FdpLocation& loc = h.fdps.at(id);
+    if (loc.part) {
+      const auto& P = h.part(*loc.part).mesh.positions;
+      ASSERT_GE(loc.vertex, 0) << id;
+      EXPECT_EQ(P.at(static_cast<size_t>(loc.vertex)), loc.position) << id;
+    } else {
+      EXPECT_TRUE(id == "7.1" || id == "11.5") << id << " should be on a surface";
+    }
+  }
+  EXPECT_EQ(h.fdps.size(), 84u);
+}
+
+TEST(GenericHead, FdpsAreWhereTheirNamesSay) {
+  const Head& h = testing::generic_head();
+  auto P = [&](const char* id) { return h.fdps.at(id).position; };
+  const auto& skin = h.part(Part::Skin).mesh.positions;
+  float max_z = -1, max_y = -1;
+  for (const auto& p : skin) {
+    max_z = std::max(max_z, p.z);
+    max_y = std::max(max_y, p.y);
+  }
+  EXPECT_NEAR(P("9.3").z, max_z, 0.002f) << "nose tip is the most forward point";
+  EXPECT_NEAR(P("11.4").y, max_y, 1e-6f) << "top of skull is the highest point";
+  EXPECT_LT(P("2.1").y, P("8.2").y);
+  EXPECT_LT(P("8.2").y, P("2.2").y);
+  EXPECT_LT(P("2.2").y, P("8.1").y);
+  EXPECT_LT(P("8.1").y, P("9.15").y);
+  EXPECT_LT(P("9.15").y, P("3.5").y);
+  EXPECT_LT(P("3.5").y, P("4.3").y);
+  EXPECT_LT(P("4.3").y, P("11.1").y);
+  EXPECT_GT(P("3.7").x, P("3.11").x) << "left eye: outer corner further left (+x) than inner";
+  EXPECT_GT(P("3.1").y, P("3.3").y);
+  EXPECT_LT(P("11.6").z, -0.08f);
+  for (const char* ear : {"10.1", "10.3", "10.5", "10.7", "10.9"}) EXPECT_GT(P(ear).x, 0.06f) << ear;
+  EXPECT_GT(P("10.1").y, P("10.5").y);
+  EXPECT_LT(P("10.3").z, P("10.9").z) << "back of the ear behind its upper contact point";
+}
+
+TEST(GenericHead, PairedFdpsAreMirrorImages) {
+  const Head& h = testing::generic_head();
+  for (const auto& row : mpeg4::fdp_table()) {
+    const std::string id = row.id.to_string(), partner = row.partner.to_string();
+    const glm::vec3 a = h.fdps.at(id).position, b = h.fdps.at(partner).position;
+    EXPECT_NEAR(a.x, -b.x, 1e-5f) << id << " / " << partner;
+    EXPECT_NEAR(a.y, b.y, 1e-5f) << id;
+    EXPECT_NEAR(a.z, b.z, 1e-5f) << id;
+    if (row.side == mpeg4::Side::Left) {
+      EXPECT_GT(a.x, 0.0f) << id;
+    }
+    if (row.side == mpeg4::Side::Right) {
+      EXPECT_LT(a.x, 0.0f) << id;
+    }
+  }
+}
+
+TEST(GenericHead, LipsAreNotJoinedAlongTheMouthLine) {
+  const Head& h = testing::generic_head();
+  const auto& m = h.part(Part::Skin).mesh;
+  const FdpLocation upper = h.fdps.at("2.2"), lower = h.fdps.at("2.3");
+  EXPECT_NE(upper.vertex, lower.vertex);
+  EXPECT_EQ(upper.position, lower.position) << "closed (neutral) but separate";
+  // No triangle links the lower lip's mouth-line vertices to anything above the
+  // line, nor the upper lip's to anything below it.
+  const float y_line = upper.position.y;
+  for (size_t t = 0; t < m.indices.size(); t += 3) {
+    for (int c = 0; c < 3; ++c) {
+      const uint32_t v = m.indices[t + c];
+      for (int d = 0; d < 3; ++d) {
+        const glm::vec3 q = m.positions[m.indices[t + d]];
+        if (static_cast<int32_t>(v) == lower.vertex) {
+          EXPECT_LE(q.y, y_line + 1e-6f);
+        }
+        if (static_cast<int32_t>(v) == upper.vertex) {
+          EXPECT_GE(q.y, y_line - 1e-6f);
+        }
+      }
+    }
+  }
+}
+
+TEST(GenericHead, HeadIsUnwrappedCylindricallyAboutY) {
+  const Head& h = testing::generic_head();
+  const auto& m = h.part(Part::Skin).mesh;
+  int checked = 0;
+  for (size_t v = 0; v < m.positions.size(); ++v) {
+    const glm::vec2 uv = m.uvs[v];
+    ASSERT_GE(uv.x, 0.0f);
+    ASSERT_LE(uv.x, 1.0f);
+    ASSERT_GE(uv.y, 0.0f);
+    ASSERT_LE(uv.y, 1.0f);
+    if (uv.y >= kHeadV1 || uv.x <= 0.0f || uv.x >= 1.0f) continue;  // islands, seam
+    const glm::vec3 p = m.positions[v];
+    if (std::hypot(p.x, p.z) < 1e-4f) continue;  // the pole
+    const float u = 0.5f + std::atan2(p.x, p.z) / (2.0f * 3.14159265f);
+    const float vv = kHeadV0 + (kHeadV1 - kHeadV0) * (p.y - h.y_min) / (h.y_max - h.y_min);
+    EXPECT_NEAR(uv.x, u, 1e-4f);
+    EXPECT_NEAR(uv.y, vv, 1e-4f);
+    ++checked;
+  }
+  EXPECT_GT(checked, 5000);
+  // The texture is opaque everywhere and not a flat colour.
+  float lo = 1e9f, hi = -1e9f;
+  for (size_t i = 0; i < h.texture.rgba.size(); i += 4) {
+    EXPECT_FLOAT_EQ(h.texture.rgba[i + 3], 1.0f);
+    lo = std::min(lo, h.texture.rgba[i]);
+    hi = std::max(hi, h.texture.rgba[i]);
+  }
+  EXPECT_GT(hi - lo, 0.3f);
+}
+
+TEST(GenericHead, IsDeterministicAndRejectsBadOptions) {
+  GenericHeadOptions o;
+  o.texture_size_px = 64;
+  const Head a = generate_generic_head(o), b = generate_generic_head(o);
+  EXPECT_EQ(a.part(Part::Skin).mesh.positions, b.part(Part::Skin).mesh.positions);
+  o.columns = 63;
+  EXPECT_THROW(generate_generic_head(o), Error);
+}
+
+}  // namespace
+}  // namespace faceover::model

@@ -1,0 +1,99 @@
+// Avatar packages: write -> load round trip through assimp/OpenEXR, and errors that
+// name the file.
+#include "faceover/model/package.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "faceover/support/error.h"
+#include "test_heads.h"
+
+namespace faceover::model {
+namespace {
+
+std::filesystem::path fresh_dir(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() / ("faceover_pkg_" + name);
+  std::filesystem::remove_all(d);
+  return d;
+}
+
+std::string load_error(const std::filesystem::path& d) {
+  try {
+    (void)load_package(d);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Package, WriteThenLoadRoundTripsEveryPart) {
+  const Head& h = testing::generic_head();
+  const auto d = fresh_dir("roundtrip");
+  PackageInfo info;
+  info.name = "test";
+  write_package(d, h, info);
+  for (const char* f : {"manifest.json", "head.glb", "texture.exr", "fdps.json"}) EXPECT_TRUE(std::filesystem::exists(d / f)) << f;
+  const AvatarPackage p = load_package(d);
+  EXPECT_EQ(p.info.name, "test");
+  EXPECT_EQ(p.info.texture_colour_space, "lin_rec709");
+  EXPECT_FALSE(p.puppetry_file.has_value());
+  ASSERT_EQ(p.head.parts.size(), h.parts.size());
+  for (size_t k = 0; k < h.parts.size(); ++k) {
+    const auto& a = h.parts[k].mesh;
+    const auto& b = p.head.parts[k].mesh;
+    EXPECT_EQ(p.head.parts[k].part, h.parts[k].part);
+    ASSERT_EQ(a.positions.size(), b.positions.size()) << part_name(h.parts[k].part);
+    EXPECT_EQ(a.indices, b.indices);
+    for (size_t v = 0; v < a.positions.size(); ++v) {
+      ASSERT_LT(glm::distance(a.positions[v], b.positions[v]), 1e-7f);
+      ASSERT_LT(glm::distance(a.uvs[v], b.uvs[v]), 1e-6f);
+      ASSERT_LT(glm::distance(a.normals[v], b.normals[v]), 1e-5f);
+    }
+  }
+  ASSERT_EQ(p.head.fdps.size(), 84u);
+  for (const auto& [id, loc] : h.fdps) {
+    const FdpLocation& l = p.head.fdps.at(id);
+    EXPECT_EQ(l.vertex, loc.vertex) << id;
+    EXPECT_EQ(l.part, loc.part) << id;
+    EXPECT_LT(glm::distance(l.position, loc.position), 1e-6f) << id;
+  }
+  for (int i = 0; i < 4; ++i) EXPECT_LT(glm::distance(p.head.neck_ring[i], h.neck_ring[i]), 1e-6f);
+  ASSERT_EQ(p.head.texture.rgba.size(), h.texture.rgba.size());
+  for (size_t i = 0; i < h.texture.rgba.size(); i += 97) EXPECT_NEAR(p.head.texture.rgba[i], h.texture.rgba[i], 2e-3f);
+  std::filesystem::remove_all(d);
+}
+
+TEST(Package, ErrorsNameTheFileAtFault) {
+  const Head& h = testing::generic_head();
+  const auto d = fresh_dir("errors");
+  EXPECT_NE(load_error(d).find(d.string()), std::string::npos);
+  write_package(d, h, {});
+  // A manifest that disagrees with the mesh.
+  {
+    std::ifstream in(d / "manifest.json");
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    const auto pos = text.find("\"vertices\": ");
+    text.replace(pos, 12, "\"vertices\": 1");
+    std::ofstream(d / "manifest.json") << text;
+  }
+  std::string e = load_error(d);
+  EXPECT_NE(e.find("head.glb"), std::string::npos) << e;
+  write_package(d, h, {});
+  std::ofstream(d / "fdps.json") << "{\"format\": \"faceover-fdp-map\", \"version\": 1, \"fdps\": {}}";
+  e = load_error(d);
+  EXPECT_NE(e.find("fdps.json"), std::string::npos) << e;
+  EXPECT_NE(e.find("missing"), std::string::npos) << e;
+  write_package(d, h, {});
+  std::ofstream(d / "texture.exr") << "not an exr";
+  e = load_error(d);
+  EXPECT_NE(e.find("texture.exr"), std::string::npos) << e;
+  std::ofstream(d / "manifest.json") << "{";
+  e = load_error(d);
+  EXPECT_NE(e.find("manifest.json"), std::string::npos) << e;
+  std::filesystem::remove_all(d);
+}
+
+}  // namespace
+}  // namespace faceover::model
