@@ -173,14 +173,16 @@ TEST(GigeInProcessGvCamera, InjectedPixelPatternIsReadBackExactly) {
     std::unique_ptr<Source> source;
     for (int attempt = 0; !source; ++attempt) {
       try {
-        source = Source::open("gige:Aravis-Fake-" + serial + "?fps=100&width=64&height=48");
+        source = Source::open("gige:Aravis-Fake-" + serial + "?fps=25&width=64&height=48");
       } catch (const Error&) {
         if (attempt >= 5) throw;
         std::this_thread::sleep_for(200ms);
       }
     }
     const auto frames = read_frames(*source, 8, 5000ms);
-    ASSERT_EQ(frames.size(), 8u);
+    const SourceCounters counters = source->counters();
+    ASSERT_EQ(frames.size(), 8u) << "incomplete " << counters.frames_incomplete << ", missing " << counters.frames_missing
+                                 << ", losses " << counters.losses;
     for (const auto& frame : frames) {
       ASSERT_EQ(frame.bgr.size(), expected.size());
       EXPECT_EQ(cv::norm(frame.bgr, expected, cv::NORM_INF), 0.0) << "frame " << frame.sequence;

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
 #include <cstring>
 #include <deque>
 #include <limits>
@@ -302,14 +303,16 @@ class GigeSource final : public Source {
     if (stream == nullptr || err)
       throw Error(where() + ": cannot create the stream" + (err ? ": " + err.message() : std::string()));
     stream_ = stream;
-    if (ARV_IS_GV_STREAM(stream_)) {
-      // The default socket buffer (rmem_default) is smaller than one 512x512 frame, so on
-      // the standard socket whole frames are lost; AUTO sizes it to the payload.
-      g_object_set(stream_, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_AUTO, nullptr);
-    }
     const guint payload = arv_camera_get_payload(camera_, err.out());
     if (err || payload == 0) throw Error(where() + ": cannot read the payload size" +
                                          (err ? ": " + err.message() : std::string()));
+    if (ARV_IS_GV_STREAM(stream_) && 2ULL * payload > kernel_default_receive_buffer()) {
+      // The default socket buffer (rmem_default, 208 KiB here) cannot hold a 512x512 frame,
+      // so on the standard socket whole frames are lost; AUTO sizes it to the payload.
+      // Not for small frames: AUTO would then shrink the buffer below the default, and a
+      // frame's packets (each costing more than its size in kernel memory) overflow it.
+      g_object_set(stream_, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_AUTO, nullptr);
+    }
     for (uint32_t i = 0; i < std::max<uint32_t>(2, options_.buffer_count); ++i)
       arv_stream_push_buffer(stream_, arv_buffer_new(payload, nullptr));
 
@@ -330,6 +333,16 @@ class GigeSource final : public Source {
     if (err) throw Error(where() + ": cannot start acquisition: " + err.message());
     last_buffer_ns_ = monotonic_now_ns();
     offsets_.clear();
+  }
+
+  static uint64_t kernel_default_receive_buffer() {
+    uint64_t bytes = 212992;  // Linux's usual default
+    if (FILE* file = std::fopen("/proc/sys/net/core/rmem_default", "r")) {
+      unsigned long long value = 0;
+      if (std::fscanf(file, "%llu", &value) == 1 && value > 0) bytes = value;
+      std::fclose(file);
+    }
+    return bytes;
   }
 
   void stop_stream() {
