@@ -25,11 +25,13 @@ double PerlinNoise1D::gradient(int lattice) const {
 
 double PerlinNoise1D::noise(double x) const {
   const double fl = std::floor(x);
-  const int i = static_cast<int>(static_cast<int64_t>(fl) & 0x7fffffff);
+  const auto lattice = static_cast<int64_t>(fl);  // the permutation repeats every 256 cells
+  const int i = static_cast<int>(lattice & 255);
+  const int j = static_cast<int>((lattice + 1) & 255);
   const double t = x - fl;
   const double fade = t * t * t * (t * (t * 6 - 15) + 10);
   const double a = gradient(i) * t;
-  const double b = gradient(i + 1) * (t - 1);
+  const double b = gradient(j) * (t - 1);
   // In 1-D the blend of the two ramps peaks at |0.5|; scale to [-1, 1].
   return 2.0 * (a + fade * (b - a));
 }

@@ -8,6 +8,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -39,12 +40,30 @@ int on_message(const char* path, const char* types, lo_arg** argv, int argc, lo_
   auto* r = static_cast<Received*>(data);
   if (r->bundles.empty()) r->bundles.emplace_back();  // a bare message (not expected)
   Msg m{path, types, {}, {}, {}};
+  // liblo's argument pointers are only 4-byte aligned inside the packet: copy the bytes
+  // out rather than reading the lo_arg union members in place.
   for (int i = 0; i < argc; ++i) {
+    const auto* raw = reinterpret_cast<const char*>(argv[i]);
     switch (types[i]) {
-      case 'f': m.nums.push_back(argv[i]->f); break;
-      case 'i': m.ints.push_back(argv[i]->i); break;
-      case 'h': m.ints.push_back(argv[i]->h); break;
-      case 's': m.str = &argv[i]->s; break;
+      case 'f': {
+        float v = 0;
+        std::memcpy(&v, raw, sizeof v);
+        m.nums.push_back(v);
+        break;
+      }
+      case 'i': {
+        int32_t v = 0;
+        std::memcpy(&v, raw, sizeof v);
+        m.ints.push_back(v);
+        break;
+      }
+      case 'h': {
+        int64_t v = 0;
+        std::memcpy(&v, raw, sizeof v);
+        m.ints.push_back(v);
+        break;
+      }
+      case 's': m.str = raw; break;
       default: break;
     }
   }
