@@ -596,12 +596,17 @@ TEST(Vshost, RealVideoPlateAdvancesOneFramePerTick) {
     const Part c = read_part(s.path(name), "composite");
     ASSERT_EQ(c.width, f.cols);  // 400x300: the output takes the video's size
     ASSERT_EQ(c.height, f.rows);
-    for (const auto& [x, y] : std::vector<std::pair<int, int>>{{20, 30}, {150, 100}, {199, 149}}) {
-      const cv::Vec3b bgr = f.at<cv::Vec3b>(y, x);  // top-left quadrant: the pattern is transparent there
-      expect_rgba(c.at(x, y), {srgb_to_linear(bgr[2] / 255.0), srgb_to_linear(bgr[1] / 255.0), srgb_to_linear(bgr[0] / 255.0), 1},
-                  "video frame " + std::to_string(t));
+    // The whole top-left quadrant (the pattern is transparent there), every 10th pixel.
+    for (int y = 0; y < f.rows / 2; y += 10) {
+      for (int x = 0; x < f.cols / 2; x += 10) {
+        const cv::Vec3b bgr = f.at<cv::Vec3b>(y, x);
+        expect_rgba(c.at(x, y),
+                    {srgb_to_linear(bgr[2] / 255.0), srgb_to_linear(bgr[1] / 255.0), srgb_to_linear(bgr[0] / 255.0), 1},
+                    "video frame " + std::to_string(t) + " at " + std::to_string(x) + "," + std::to_string(y));
+      }
     }
   }
-  // The check can tell a held frame from an advancing one: the clip moves.
-  EXPECT_GT(cv::norm(frames[0], frames[2], cv::NORM_L1), 0.0);
+  // The check can tell a held frame from an advancing one: the sampled quadrant moves.
+  const cv::Rect tl(0, 0, frames[0].cols / 2, frames[0].rows / 2);
+  EXPECT_GT(cv::norm(frames[0](tl), frames[2](tl), cv::NORM_L1), 0.0);
 }
