@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string_view>
 
@@ -46,6 +47,9 @@ std::vector<TrackRow> parse_track_csv(const std::string& text, const std::string
   int n = 0;
   std::vector<TrackRow> rows;
   bool header = false;
+  // Optional columns faceover-track also writes: the camera's sequence, capture time and
+  // the tracker's confidence.
+  std::optional<size_t> col_sequence, col_timestamp, col_confidence;
   while (std::getline(in, line)) {
     ++n;
     if (line.empty() || line == "\r" || line[0] == '#') continue;
@@ -58,6 +62,11 @@ std::vector<TrackRow> parse_track_csv(const std::string& text, const std::string
       for (size_t c = 0; c < kColumns.size(); ++c)
         if (c >= cells.size() || cells[c] != kColumns[c])
           throw fail(c, "header must begin frame,found,left_eye_x,...,au26; found '" + (c < cells.size() ? cells[c] : std::string()) + "'");
+      for (size_t c = kColumns.size(); c < cells.size(); ++c) {
+        if (cells[c] == "sequence") col_sequence = c;
+        if (cells[c] == "timestamp_ns") col_timestamp = c;
+        if (cells[c] == "confidence") col_confidence = c;
+      }
       header = true;
       continue;
     }
@@ -98,6 +107,24 @@ std::vector<TrackRow> parse_track_csv(const std::string& text, const std::string
     t.confidence = t.found ? 1.0f : 0.0f;
     t.source_sequence = static_cast<uint64_t>(r.frame);
     t.source_timestamp_ns = static_cast<uint64_t>(r.frame) * rate.frame_duration_ns();
+    auto optional_u64 = [&](std::optional<size_t> c, uint64_t& out) {
+      if (!c || *c >= cells.size() || cells[*c].empty()) return;
+      const std::string& v = cells[*c];
+      uint64_t x = 0;
+      auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+      if (ec != std::errc{} || p != v.data() + v.size())
+        throw Error(source + ":" + std::to_string(n) + ": column " + (c == col_sequence ? "sequence" : "timestamp_ns") +
+                    ": '" + v + "' is not a non-negative integer");
+      out = x;
+    };
+    optional_u64(col_sequence, t.source_sequence);
+    optional_u64(col_timestamp, t.source_timestamp_ns);
+    if (col_confidence && *col_confidence < cells.size() && !cells[*col_confidence].empty()) {
+      const double c = num(*col_confidence, false);
+      if (c < 0 || c > 1)
+        throw Error(source + ":" + std::to_string(n) + ": column confidence: must be within 0..1");
+      t.confidence = static_cast<float>(c);
+    }
     rows.push_back(r);
   }
   if (!header) throw Error(source + ": no header line (frame,found,left_eye_x,...)");

@@ -59,3 +59,17 @@ TEST(AnimTrackCsv, BadInputNamesLineAndColumn) {
   EXPECT_NE(error_of("").find("no header line"), std::string::npos);
   EXPECT_THROW((void)read_track_csv("/nonexistent.csv", faceover::FrameRate{}), faceover::Error);
 }
+
+TEST(AnimTrackCsv, UsesTheTrackersSequenceTimestampAndConfidenceColumns) {
+  const std::string text = kHeader + ",sequence,timestamp_ns,status,confidence\n" +
+                           "0,1,210,140,190,141,0,0,0,0.8,0.1,0,0,0,0,0,0,0,0,917,123456789012,tracked,0.625\n" +
+                           "1,0,,,,,,,,,,0,0,0,0,0,0,0,0,918,123496789012,lost,0.000\n";
+  const auto rows = parse_track_csv(text, "t.csv", faceover::FrameRate{});
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].sample.source_sequence, 917u);
+  EXPECT_EQ(rows[0].sample.source_timestamp_ns, 123456789012u);
+  EXPECT_FLOAT_EQ(rows[0].sample.confidence, 0.625f);
+  EXPECT_EQ(rows[1].sample.source_sequence, 918u);
+  EXPECT_NE(error_of(kHeader + ",sequence\n0,1,1,1,1,1,0,0,0,0,0,0,0,0,0,0,0,0,0,-3\n").find("column sequence: '-3'"),
+            std::string::npos);
+}

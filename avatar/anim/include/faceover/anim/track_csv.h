@@ -5,8 +5,10 @@
 //   mouth_width,mouth_height,au2,au4,au6,au9,au12,au16,au20,au26
 // Angles are degrees with MPEG-4 signs; found and the AU columns are 0/1 (AUs may be
 // fractions 0..1). Rows with found = 0 may leave the other columns empty.
-// The sample's source_sequence is the frame column; source_timestamp_ns is
-// frame × frame duration at the given rate (the CSV carries no capture clock).
+// If the header also has columns named sequence, timestamp_ns and confidence (as
+// faceover-track writes them), they give source_sequence, source_timestamp_ns and
+// confidence; otherwise source_sequence is the frame column, source_timestamp_ns is
+// frame × frame duration at the given rate and confidence is 1 when found.
 //
 // Errors: faceover::Error "<file>:<line>: column <name>: <what>".
 #pragma once
