@@ -131,8 +131,9 @@ int run(const Args& a) {
   const auto stats = chain.regulator_stats();
   std::cerr << "faceover-animate: " << recorder.size() << " frames " << start.to_string() << " .. "
             << start.plus(n_out - 1).to_string() << " @ " << rate.to_string() << " -> " << a.fap << " (+ "
-            << faceover::anim::timecode_sidecar_path(a.fap).string() << "); tracked " << stats.observed << ", empty "
-            << stats.empty() << " (late " << stats.empty_late << ", lost " << stats.empty_lost << "), FIR delay "
+            << faceover::anim::timecode_sidecar_path(a.fap).string() << "); tracked " << stats.observed
+            << ", empty " << stats.empty() - static_cast<uint64_t>(latency) << " (missing rows "
+            << stats.empty_late - static_cast<uint64_t>(latency) << ", no face " << stats.empty_lost << "), FIR delay "
             << latency << " frames compensated";
   if (osc) std::cerr << "; OSC bundles sent " << osc->sent() << ", failed " << osc->failures();
   std::cerr << "\n";

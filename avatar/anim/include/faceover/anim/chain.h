@@ -60,7 +60,9 @@ class AnimationChain {
 
   /// Hands one observation to the regulator; any thread; never blocks for long.
   void push(const TrackSample& sample);
-  /// One host tick: regulate, add secondary behaviour, filter, render.
+  /// One host tick: regulate, add secondary behaviour, filter, render. Time advances by
+  /// one frame of config.frame_rate per tick (so offline runs are deterministic);
+  /// host_time_ns is accepted for the host's bookkeeping and not used for timing.
   FapFrame tick(const faceover::Timecode& timecode, uint64_t host_time_ns);
 
   /// The declared delay in ticks (the FIR group delay).
