@@ -73,6 +73,30 @@ TEST(GigeFakeInterface, DeliversDefaultMono8FramesWithIncreasingSequence) {
   EXPECT_EQ(source->counters().frames_delivered, 10u);
 }
 
+// Aravis' fake camera starts its 16-bit GVSP frame id at 65400 to provoke wrap bugs; 200
+// frames cross 65535 → 1 (0 is never used).
+TEST(GigeFakeInterface, SequenceStaysContiguousAcrossTheFrameIdWrap) {
+  auto source = Source::open("gige:Fake_1?fps=500&width=64&height=64");
+  const auto frames = read_frames(*source, 200, 10000ms);
+  ASSERT_EQ(frames.size(), 200u);
+  for (std::size_t i = 1; i < frames.size(); ++i) EXPECT_GT(frames[i].sequence, frames[i - 1].sequence);
+  const SourceCounters counters = source->counters();
+  // Every id gap is a missing frame, so the span of sequence numbers must equal what was
+  // delivered plus what was counted missing — a wrap mistaken for a gap would add ~65535.
+  EXPECT_EQ(frames.back().sequence - frames.front().sequence + 1, 200u + counters.frames_missing);
+  EXPECT_LT(counters.frames_missing, 200u);
+}
+
+TEST(GigeFakeInterface, ZeroTimeoutReadTakesFramesThatAreWaiting) {
+  auto source = Source::open("gige:Fake_1?fps=100");
+  int frames = 0;
+  for (int i = 0; i < 400 && frames < 3; ++i) {
+    if (source->read(0ms)) ++frames;
+    std::this_thread::sleep_for(5ms);
+  }
+  EXPECT_EQ(frames, 3);
+}
+
 TEST(GigeFakeInterface, ReconfiguresPixelFormatAndSizeThroughTheSource) {
   auto source = Source::open("gige:Fake_1?fps=100");
   StreamSettings settings;

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <limits>
@@ -118,12 +119,19 @@ class GigeSource final : public Source {
         declare_lost();
         return std::nullopt;
       }
-      if (now >= deadline) return std::nullopt;
-      // Never sleep past the moment the device would count as lost.
-      const uint64_t wake = std::min<uint64_t>(deadline, last_buffer_ns_ + loss_timeout_ns_ + 1000000);
-      const uint64_t wait_us = std::max<uint64_t>(1000, (wake - now) / 1000);
-      ArvBuffer* buffer = arv_stream_timeout_pop_buffer(stream_, wait_us);
-      if (buffer == nullptr) continue;
+      // Never sleep past the moment the device would count as lost; with no time left,
+      // still take a buffer that is already waiting.
+      ArvBuffer* buffer = nullptr;
+      if (now < deadline) {
+        const uint64_t wake = std::min<uint64_t>(deadline, last_buffer_ns_ + loss_timeout_ns_ + 1000000);
+        buffer = arv_stream_timeout_pop_buffer(stream_, std::max<uint64_t>(1000, (wake - now) / 1000));
+      } else {
+        buffer = arv_stream_try_pop_buffer(stream_);
+      }
+      if (buffer == nullptr) {
+        if (monotonic_now_ns() >= deadline) return std::nullopt;
+        continue;
+      }
       const uint64_t popped_ns = monotonic_now_ns();
       last_buffer_ns_ = popped_ns;
       std::optional<Frame> frame = take(buffer, popped_ns);

@@ -97,16 +97,23 @@ class V4l2Source final : public Source {
         declare_lost();
         return std::nullopt;
       }
-      if (now >= deadline) return std::nullopt;
-      const uint64_t wake = std::min<uint64_t>(deadline, last_frame_ns_ + loss_timeout_ns_ + 1'000'000);
+      // With no time left, still take a buffer that is already waiting (poll timeout 0).
+      int wait_ms = 0;
+      if (now < deadline) {
+        const uint64_t wake = std::min<uint64_t>(deadline, last_frame_ns_ + loss_timeout_ns_ + 1'000'000);
+        wait_ms = static_cast<int>(std::max<uint64_t>(1, (wake - now) / 1'000'000));
+      }
       pollfd pfd{fd_, POLLIN, 0};
-      const int ready = ::poll(&pfd, 1, static_cast<int>(std::max<uint64_t>(1, (wake - now) / 1'000'000)));
+      const int ready = ::poll(&pfd, 1, wait_ms);
       if (ready < 0 && errno == EINTR) continue;
       if (ready < 0 || (pfd.revents & (POLLERR | POLLHUP | POLLNVAL)) != 0) {
         declare_lost();  // unplugged or driver error
         return std::nullopt;
       }
-      if (ready == 0) continue;
+      if (ready == 0) {
+        if (monotonic_now_ns() >= deadline) return std::nullopt;
+        continue;
+      }
       v4l2_buffer buffer{};
       buffer.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
       buffer.memory = V4L2_MEMORY_MMAP;
