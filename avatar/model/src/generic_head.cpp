@@ -156,11 +156,13 @@ struct SkinBuild {
   render::Mesh mesh;
   std::vector<uint8_t> is_rim;         // vertex on an eyelid rim
   std::vector<uint8_t> is_face_grid;   // vertex of the head grid (not an ear)
+  std::vector<glm::vec3> unwrap;       // positions before the lid rims were snapped: the unwrap uses them
   int cols = 0, mouth_row = -1;
   std::vector<std::vector<uint32_t>> grid;  // [row][col]
   std::map<int, uint32_t> lower_lip;        // mouth column -> duplicated (lower lip) vertex
   int mouth_left_corner_col = -1, mouth_right_corner_col = -1;
-  uint32_t pole = 0;
+  uint32_t pole = 0;             // the crown vertex of the front column (FDP 11.4)
+  std::vector<uint32_t> poles;   // the crown, one per column
   struct Ear {
     std::vector<uint32_t> rim;  // rim ring vertices, by angle (0 = front, pi/2 = top)
     int segments = 0;
@@ -231,8 +233,13 @@ SkinBuild build_skin(int cols) {
       m.positions.push_back(p);
     }
   }
-  b.pole = static_cast<uint32_t>(m.positions.size());
-  m.positions.push_back({0.0f, kYDome + kDomeH, -0.012f});
+  // The crown: one vertex per column at the same point, so each column's triangle
+  // has its own place in the unwrap (a single pole vertex would fold the fan over).
+  for (int j = 0; j < cols; ++j) {
+    b.poles.push_back(static_cast<uint32_t>(m.positions.size()));
+    m.positions.push_back({0.0f, kYDome + kDomeH, -0.012f});
+  }
+  b.pole = b.poles[static_cast<size_t>(cols / 2)];
 
   // The lower lip's own copy of the mouth-line vertices between the corners.
   const int r_m = b.mouth_row;
@@ -265,8 +272,10 @@ SkinBuild build_skin(int cols) {
       add_tri(m, a, c, d);
       for (uint32_t v : {a, bb, c, d}) used[v] = 1;
     }
-  for (int j = 0; j < cols; ++j) add_tri(m, b.grid[rows - 1][j], b.grid[rows - 1][j + 1], b.pole);
-  // Snap the vertices on the edge of each opening onto the lid ellipse.
+  for (int j = 0; j < cols; ++j) add_tri(m, b.grid[rows - 1][j], b.grid[rows - 1][j + 1], b.poles[static_cast<size_t>(j)]);
+  // Snap the vertices on the edge of each opening onto the lid ellipse. The unwrap
+  // keeps their grid positions so the lid triangles cannot fold over in uv.
+  b.unwrap = m.positions;
   b.is_rim.assign(m.positions.size(), 0);
   for (size_t v = 0; v < m.positions.size(); ++v) {
     if (!(used[v] && touches_hole[v])) continue;
@@ -301,7 +310,7 @@ void add_ear(SkinBuild& b, bool left) {
   const size_t first_index = m.indices.size();
   auto outline = [](float phi, float rho) {
     const float s = std::sin(phi), c = std::cos(phi);
-    const float a = (s > 0 ? 0.0185f : 0.0135f) * c;           // narrower lobe
+    const float a = (0.0135f + 0.0050f * smoothstep(-0.4f, 0.4f, s)) * c;  // narrower lobe
     const float bb = (s > 0 ? 0.0345f : 0.0295f) * s;
     return glm::vec2(a * rho - 0.001f * (1 - rho), bb * rho);
   };
@@ -327,12 +336,10 @@ void add_ear(SkinBuild& b, bool left) {
       const glm::vec3 p0 = base + ab.x * fwd + ab.y * up;
       front[k][s] = static_cast<uint32_t>(m.positions.size());
       m.positions.push_back(p0 + height_front(phi, rho) * out);
-      if (k == rings) {
-        back[k][s] = front[k][s];  // the shells meet at the rim
-      } else {
-        back[k][s] = static_cast<uint32_t>(m.positions.size());
-        m.positions.push_back(p0 + height_back(phi, rho) * out);
-      }
+      // The shells meet at the rim; the back shell has its own copy of the rim
+      // vertices there, for its own uv island.
+      back[k][s] = static_cast<uint32_t>(m.positions.size());
+      m.positions.push_back(k == rings ? m.positions[front[k][s]] : p0 + height_back(phi, rho) * out);
     }
   for (int s = 0; s < segs; ++s) add_tri(m, front_c, front[0][s], front[0][(s + 1) % segs]);
   for (int k = 0; k < rings; ++k)
@@ -377,7 +384,7 @@ void add_ear(SkinBuild& b, bool left) {
       const glm::vec2 ab = outline(phi, rho);
       const glm::vec2 q(0.5f + ab.x / 0.04f, 0.5f + ab.y / 0.075f);  // [0,1]^2 over the ear
       m.uvs[front[k][s]] = {u0 + 0.5f * w * q.x, v0 + h * q.y};
-      if (k < rings) m.uvs[back[k][s]] = {u0 + 0.5f * w + 0.5f * w * q.x, v0 + h * q.y};
+      m.uvs[back[k][s]] = {u0 + 0.5f * w + 0.5f * w * q.x, v0 + h * q.y};
     }
   if (left) {
     for (size_t v = first_vertex; v < m.positions.size(); ++v) m.positions[v].x = -m.positions[v].x;
@@ -385,6 +392,7 @@ void add_ear(SkinBuild& b, bool left) {
   }
   b.is_rim.resize(m.positions.size(), 0);
   b.is_face_grid.resize(m.positions.size(), 0);
+  b.unwrap.resize(m.positions.size(), glm::vec3(0.0f));
 }
 
 // Drops the vertices no triangle uses (inside the eye openings): mesh files keep only
@@ -410,11 +418,13 @@ void compact(SkinBuild& b) {
   if (!m.uvs.empty()) keep(m.uvs);
   keep(b.is_rim);
   keep(b.is_face_grid);
+  keep(b.unwrap);
   for (uint32_t& i : m.indices) i = remap[i];
   for (auto& row : b.grid)
     for (uint32_t& v : row) v = remap[v];
   for (auto& [j, v] : b.lower_lip) v = remap[v];
   b.pole = remap[b.pole];
+  for (uint32_t& v : b.poles) v = remap[v];
   for (auto& ear : b.ears)
     for (uint32_t& v : ear.rim) v = remap[v];
 }
@@ -649,12 +659,13 @@ Head generate_generic_head(const GenericHeadOptions& options) {
     for (int j = 0; j <= sb.cols; ++j) {
       const uint32_t v = sb.grid[r][j];
       if (v == kGone) continue;
-      float u = 0.5f + cylinder_angle_rad(skin.positions[v]) / (2 * kPi);
+      float u = 0.5f + cylinder_angle_rad(sb.unwrap[v]) / (2 * kPi);
       if (j == 0) u = 0.0f;
       if (j == sb.cols) u = 1.0f;
-      skin.uvs[v] = head_uv(skin.positions[v], u);
+      skin.uvs[v] = head_uv(sb.unwrap[v], u);
     }
-  skin.uvs[sb.pole] = head_uv(skin.positions[sb.pole], 0.5f);
+  for (int j = 0; j < sb.cols; ++j)
+    skin.uvs[sb.poles[static_cast<size_t>(j)]] = head_uv(skin.positions[sb.pole], (j + 0.5f) / static_cast<float>(sb.cols));
   for (auto [j, v] : sb.lower_lip) skin.uvs[v] = skin.uvs[sb.grid[sb.mouth_row][j]];
   compute_normals(skin);
 

@@ -78,7 +78,12 @@ render::Image pelted_texture(const Head& conformed, const Head& generic, const r
       p.front.uvs.push_back({f.x / fw, 1.0f - f.y / fh});
       p.side.uvs.push_back({s.x / sw, 1.0f - s.y / sh});
       const float wf = front_weight(cylinder_angle_rad(q), o);
-      const float wp = skin ? smoothstep(o.neck_blend_bottom_y, o.neck_blend_top_y, gm.positions[v].y) : 0.0f;
+      // How squarely the photo that textures this vertex sees it: at a silhouette
+      // (the back of the head on the side photo, say) a photo shows background, so
+      // the body texture takes over there.
+      const glm::vec3 n = cm.normals.empty() ? glm::vec3(0, 0, 1) : cm.normals[v];
+      const float seen = wf * smoothstep(0.15f, 0.45f, n.z) + (1 - wf) * smoothstep(0.15f, 0.45f, std::abs(n.x));
+      const float wp = skin ? seen * smoothstep(o.neck_blend_bottom_y, o.neck_blend_top_y, gm.positions[v].y) : 0.0f;
       p.front.colours.push_back(glm::vec4(wf));
       p.side.colours.push_back(glm::vec4(1.0f - wf));
       p.weight.colours.push_back(glm::vec4(wp, skin ? 1.0f : 0.0f, 0.0f, 1.0f));  // g: skin flag
@@ -86,25 +91,27 @@ render::Image pelted_texture(const Head& conformed, const Head& generic, const r
     p.body.colours.assign(cm.positions.size(), glm::vec4(1.0f));
   }
   const render::Camera cam = render::Camera::plane(0, 1, 0, 1);
-  auto draw = [&](auto member, uint32_t tex) {
+  auto draw = [&](auto member, uint32_t tex, render::Blend blend) {
     std::vector<render::DrawItem> items;
     for (auto& p : passes) {
       render::DrawItem it;
       it.mesh = &(p.*member);
       it.texture_id = tex;
       it.shading = render::Shading::Unlit;
-      it.blend = render::Blend::Additive;
+      it.blend = blend;
       it.depth_test = false;
       items.push_back(it);
     }
     return items;
   };
   // The photos, blended by angle: front and side passes add to one image.
-  std::vector<render::DrawItem> photo_items = draw(&Pass::front, t_front);
-  for (auto& it : draw(&Pass::side, t_side)) photo_items.push_back(it);
+  // Front and side passes ADD (their weights sum to one); the body and weight passes
+  // draw over, since the two eyeballs share one island of the texture.
+  std::vector<render::DrawItem> photo_items = draw(&Pass::front, t_front, render::Blend::Additive);
+  for (auto& it : draw(&Pass::side, t_side, render::Blend::Additive)) photo_items.push_back(it);
   const render::Image photo = r.render(photo_items, cam);
-  const render::Image body = r.render(draw(&Pass::body, t_body), cam);
-  const render::Image weight = r.render(draw(&Pass::weight, 0), cam);
+  const render::Image body = r.render(draw(&Pass::body, t_body, render::Blend::Over), cam);
+  const render::Image weight = r.render(draw(&Pass::weight, 0, render::Blend::Over), cam);
 
   // Gain-match the body texture to the photo where they meet.
   glm::dvec3 sum_photo(0), sum_body(0);

@@ -6,11 +6,14 @@
 //   faceover-avatar preview avatar/ --png out.png [--views 8] [--columns 4] [--tile 320]
 //                         [--ocio-config FILE]
 //   faceover-avatar default --out dir/
+//   faceover-avatar photograph avatar/ --out dir/    (synthetic front.png, side.png and
+//                         markup.json of a package, from its known FDPs: demo input)
 //
 // Exit status: 0 success, 1 runtime failure, 2 usage error. Errors go to stderr.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -20,6 +23,7 @@
 #include "faceover/colour/colour.h"
 #include "faceover/model/build.h"
 #include "faceover/model/package.h"
+#include "faceover/model/synthetic.h"
 #include "faceover/model/view.h"
 #include "faceover/support/error.h"
 
@@ -33,7 +37,8 @@ const char* kUsage =
     "usage:\n"
     "  faceover-avatar build --front FRONT --side SIDE --markup MARKUP.json --out DIR [--name NAME] [--ocio-config FILE]\n"
     "  faceover-avatar preview DIR --png OUT.png [--views N] [--columns N] [--tile PX] [--ocio-config FILE]\n"
-    "  faceover-avatar default --out DIR\n";
+    "  faceover-avatar default --out DIR\n"
+    "  faceover-avatar photograph DIR --out PHOTO_DIR\n";
 
 struct Args {
   std::vector<std::string> positional;
@@ -128,6 +133,28 @@ int cmd_default(int argc, char** argv) {
   return 0;
 }
 
+int cmd_photograph(int argc, char** argv) {
+  const Args a = parse(argc, argv, {"--out"});
+  if (a.positional.size() != 1) throw Usage("photograph takes one package folder");
+  const std::filesystem::path out = need(a, "--out");
+  const auto pkg = faceover::model::load_package(a.positional.front());
+  const auto cfg = faceover::colour::ColourConfig::load(faceover::colour::kDefaultConfigUri);
+  faceover::model::SyntheticPhotos p = faceover::model::photograph(pkg.head, {}, pkg.info.texture_colour_space);
+  std::filesystem::create_directories(out);
+  // Photos are stored as 8-bit sRGB, like camera JPEGs; the mark-up says so.
+  const auto to_srgb = cfg.processor(pkg.info.texture_colour_space, "srgb_texture");
+  for (auto [img, name] : {std::pair{&p.front, "front.png"}, std::pair{&p.side, "side.png"}}) {
+    to_srgb.apply(img->rgba.data(), img->width_px, img->height_px, 4);
+    faceover::render::write_png((out / name).string(), *img, nullptr);
+  }
+  p.markup.colour_space = "srgb_texture";
+  p.markup.front.image = "front.png";
+  p.markup.side.image = "side.png";
+  faceover::model::save_markup(out / "markup.json", p.markup);
+  std::fprintf(stdout, "photographs: %s/{front.png,side.png,markup.json}\n", out.string().c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -137,6 +164,7 @@ int main(int argc, char** argv) {
     if (cmd == "build") return cmd_build(argc, argv);
     if (cmd == "preview") return cmd_preview(argc, argv);
     if (cmd == "default") return cmd_default(argc, argv);
+    if (cmd == "photograph") return cmd_photograph(argc, argv);
     if (cmd == "--help" || cmd == "-h" || cmd == "help") {
       std::fputs(kUsage, stdout);
       return 0;

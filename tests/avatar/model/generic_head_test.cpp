@@ -124,6 +124,10 @@ TEST(GenericHead, HeadIsUnwrappedCylindricallyAboutY) {
     if (uv.y >= kHeadV1 || uv.x <= 0.0f || uv.x >= 1.0f) continue;  // islands, seam
     const glm::vec3 p = m.positions[v];
     if (std::hypot(p.x, p.z) < 1e-4f) continue;  // the pole
+    // The lid rims are snapped onto the lid ellipse after the unwrap (so the lid
+    // triangles cannot fold over in uv); skip the eye openings.
+    const glm::vec3 le = h.fdps.at("3.5").position, re = h.fdps.at("3.6").position;
+    if (std::hypot(p.x - le.x, p.y - le.y) < 0.022f || std::hypot(p.x - re.x, p.y - re.y) < 0.022f) continue;
     const float u = 0.5f + std::atan2(p.x, p.z) / (2.0f * 3.14159265f);
     const float vv = kHeadV0 + (kHeadV1 - kHeadV0) * (p.y - h.y_min) / (h.y_max - h.y_min);
     EXPECT_NEAR(uv.x, u, 1e-4f);

@@ -10,6 +10,8 @@
 //     boundary - band/2, 0 outside boundary + band/2, smoothstep between; a triangle
 //     interpolates its vertices' weights, so triangles that cross the boundary are
 //     alpha-blended from the front to the side image (the "alpha band");
+//   - each vertex's photo weight also falls to 0 where the photo it takes sees the
+//     surface edge-on (|n.z| resp. |n.x| below ~0.3: a silhouette shows background);
 //   - the photo texture is blended with the body texture (the generic head's own
 //     texture, the neck and below) by a second weight that falls from 1 to 0 down
 //     the neck; the body texture is first gain-matched to the photo skin in the
