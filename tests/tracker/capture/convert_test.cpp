@@ -43,7 +43,7 @@ void expect_interior_is(const cv::Mat& bgr, Rgb colour, int tolerance) {
     }
 }
 
-TEST(Convert, BayerPatternsDemosaicUniformPatchesExactly) {
+TEST(CaptureConvert, BayerPatternsDemosaicUniformPatchesExactly) {
   const Rgb colour{200, 100, 50};
   const std::array<std::pair<PixelFormat, const char*>, 4> cases{{{PixelFormat::BayerRG8, "RGGB"},
                                                                    {PixelFormat::BayerGB8, "GBRG"},
@@ -59,7 +59,7 @@ TEST(Convert, BayerPatternsDemosaicUniformPatchesExactly) {
   }
 }
 
-TEST(Convert, WrongBayerLayoutWouldBeDetected) {
+TEST(CaptureConvert, WrongBayerLayoutWouldBeDetected) {
   // Guards the test itself: decoding an RGGB mosaic as BGGR must not give the colour.
   const auto data = mosaic("RGGB", {200, 100, 50}, 16, 12);
   cv::Mat bgr;
@@ -76,7 +76,7 @@ Rgb bt601(int y, int u, int v) {
 
 constexpr std::array<std::array<int, 3>, 5> kYuv{{{235, 128, 128}, {16, 128, 128}, {81, 90, 240}, {145, 54, 34}, {41, 240, 110}}};
 
-TEST(Convert, Uyvy422MatchesBt601) {
+TEST(CaptureConvert, Uyvy422MatchesBt601) {
   for (const auto& [y, u, v] : kYuv) {
     std::vector<uint8_t> data;
     for (int i = 0; i < 4 * 4; ++i) data.insert(data.end(), {uint8_t(u), uint8_t(y), uint8_t(v), uint8_t(y)});
@@ -86,7 +86,7 @@ TEST(Convert, Uyvy422MatchesBt601) {
   }
 }
 
-TEST(Convert, YuyvMatchesBt601) {
+TEST(CaptureConvert, YuyvMatchesBt601) {
   for (const auto& [y, u, v] : kYuv) {
     std::vector<uint8_t> data;
     for (int i = 0; i < 4 * 4; ++i) data.insert(data.end(), {uint8_t(y), uint8_t(u), uint8_t(y), uint8_t(v)});
@@ -96,7 +96,7 @@ TEST(Convert, YuyvMatchesBt601) {
   }
 }
 
-TEST(Convert, Nv12WithRowPaddingMatchesBt601) {
+TEST(CaptureConvert, Nv12WithRowPaddingMatchesBt601) {
   const int width = 8, height = 6, stride = 12;
   for (const auto& [y, u, v] : kYuv) {
     std::vector<uint8_t> data(static_cast<std::size_t>(stride * (height + height / 2)), 0xEE);  // padding junk
@@ -114,7 +114,7 @@ TEST(Convert, Nv12WithRowPaddingMatchesBt601) {
   }
 }
 
-TEST(Convert, Mono8RespectsStrideAndExpandsToThreeChannels) {
+TEST(CaptureConvert, Mono8RespectsStrideAndExpandsToThreeChannels) {
   const int width = 5, height = 3, stride = 8;
   std::vector<uint8_t> data(static_cast<std::size_t>(stride * height), 0xFF);
   for (int y = 0; y < height; ++y)
@@ -126,7 +126,7 @@ TEST(Convert, Mono8RespectsStrideAndExpandsToThreeChannels) {
     for (int x = 0; x < width; ++x) EXPECT_EQ(bgr.at<cv::Vec3b>(y, x), cv::Vec3b::all(static_cast<uint8_t>(10 * y + x)));
 }
 
-TEST(Convert, Rgb8SwapsToBgr) {
+TEST(CaptureConvert, Rgb8SwapsToBgr) {
   const std::vector<uint8_t> data{1, 2, 3, 4, 5, 6};
   cv::Mat bgr;
   convert_to_bgr(PixelFormat::Rgb8, data.data(), data.size(), 2, 1, 0, bgr);
@@ -134,7 +134,7 @@ TEST(Convert, Rgb8SwapsToBgr) {
   EXPECT_EQ(bgr.at<cv::Vec3b>(0, 1), cv::Vec3b(6, 5, 4));
 }
 
-TEST(Convert, MjpegDecodesAndCorruptJpegIsAnError) {
+TEST(CaptureConvert, MjpegDecodesAndCorruptJpegIsAnError) {
   const cv::Mat patch(16, 24, CV_8UC3, cv::Scalar(40, 120, 220));
   std::vector<uint8_t> jpeg;
   ASSERT_TRUE(cv::imencode(".jpg", patch, jpeg, {cv::IMWRITE_JPEG_QUALITY, 100}));
@@ -146,7 +146,7 @@ TEST(Convert, MjpegDecodesAndCorruptJpegIsAnError) {
   EXPECT_THROW(convert_to_bgr(PixelFormat::Mjpeg, junk.data(), junk.size(), 0, 0, 0, bgr), Error);
 }
 
-TEST(Convert, GeometryErrorsNameFormatAndNumbers) {
+TEST(CaptureConvert, GeometryErrorsNameFormatAndNumbers) {
   std::vector<uint8_t> data(100);
   cv::Mat bgr;
   try {

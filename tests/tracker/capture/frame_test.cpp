@@ -5,14 +5,14 @@
 namespace faceover::capture {
 namespace {
 
-TEST(PixelFormatNames, CanonicalNamesRoundTrip) {
+TEST(CapturePixelFormat, CanonicalNamesRoundTrip) {
   for (PixelFormat format : {PixelFormat::Mono8, PixelFormat::BayerRG8, PixelFormat::BayerGB8, PixelFormat::BayerGR8,
                              PixelFormat::BayerBG8, PixelFormat::Rgb8, PixelFormat::Bgr8, PixelFormat::Yuv422,
                              PixelFormat::Yuyv, PixelFormat::Nv12, PixelFormat::Mjpeg})
     EXPECT_EQ(parse_pixel_format(pixel_format_name(format)), format) << pixel_format_name(format);
 }
 
-TEST(PixelFormatNames, AliasesAndCaseInsensitivity) {
+TEST(CapturePixelFormat, AliasesAndCaseInsensitivity) {
   EXPECT_EQ(parse_pixel_format("uyvy"), PixelFormat::Yuv422);
   EXPECT_EQ(parse_pixel_format("YUV422"), PixelFormat::Yuv422);
   EXPECT_EQ(parse_pixel_format("yuy2"), PixelFormat::Yuyv);

@@ -44,7 +44,7 @@ void fill_pattern(ArvBuffer* buffer, void*, guint32, guint32, ArvPixelFormat) {
     for (int x = 0; x < width; ++x) data[static_cast<size_t>(y * width + x)] = pattern_value(x, y);
 }
 
-TEST(GigeFakeInterface, DeliversDefaultMono8FramesWithIncreasingSequence) {
+TEST(CaptureGigeFake, DeliversDefaultMono8FramesWithIncreasingSequence) {
   auto source = Source::open("gige:Fake_1?fps=100");
   const SourceInfo info = source->info();
   EXPECT_EQ(info.width_px, 512);
@@ -75,7 +75,7 @@ TEST(GigeFakeInterface, DeliversDefaultMono8FramesWithIncreasingSequence) {
 
 // Aravis' fake camera starts its 16-bit GVSP frame id at 65400 to provoke wrap bugs; 200
 // frames cross 65535 → 1 (0 is never used).
-TEST(GigeFakeInterface, SequenceStaysContiguousAcrossTheFrameIdWrap) {
+TEST(CaptureGigeFake, SequenceStaysContiguousAcrossTheFrameIdWrap) {
   auto source = Source::open("gige:Fake_1?fps=500&width=64&height=64");
   const auto frames = read_frames(*source, 200, 10000ms);
   ASSERT_EQ(frames.size(), 200u);
@@ -87,7 +87,7 @@ TEST(GigeFakeInterface, SequenceStaysContiguousAcrossTheFrameIdWrap) {
   EXPECT_LT(counters.frames_missing, 200u);
 }
 
-TEST(GigeFakeInterface, ZeroTimeoutReadTakesFramesThatAreWaiting) {
+TEST(CaptureGigeFake, ZeroTimeoutReadTakesFramesThatAreWaiting) {
   auto source = Source::open("gige:Fake_1?fps=100");
   int frames = 0;
   for (int i = 0; i < 400 && frames < 3; ++i) {
@@ -97,7 +97,7 @@ TEST(GigeFakeInterface, ZeroTimeoutReadTakesFramesThatAreWaiting) {
   EXPECT_EQ(frames, 3);
 }
 
-TEST(GigeFakeInterface, ReconfiguresPixelFormatAndSizeThroughTheSource) {
+TEST(CaptureGigeFake, ReconfiguresPixelFormatAndSizeThroughTheSource) {
   auto source = Source::open("gige:Fake_1?fps=100");
   StreamSettings settings;
   settings.format = PixelFormat::BayerRG8;
@@ -115,7 +115,7 @@ TEST(GigeFakeInterface, ReconfiguresPixelFormatAndSizeThroughTheSource) {
   }
 }
 
-TEST(GigeFakeInterface, RefusedSettingsNameTheSetting) {
+TEST(CaptureGigeFake, RefusedSettingsNameTheSetting) {
   try {
     Source::open("gige:Fake_1?format=NV12");
     FAIL() << "NV12 is not offered by the fake camera";
@@ -131,7 +131,7 @@ TEST(GigeFakeInterface, RefusedSettingsNameTheSetting) {
   }
 }
 
-TEST(GigeSource, UnknownDeviceIdIsNamedInTheError) {
+TEST(CaptureGige, UnknownDeviceIdIsNamedInTheError) {
   try {
     Source::open("gige:No-Such-Camera-4711");
     FAIL() << "opened a camera that does not exist";
@@ -142,7 +142,7 @@ TEST(GigeSource, UnknownDeviceIdIsNamedInTheError) {
 
 // ----- real GVCP/GVSP over loopback against arv-fake-gv-camera-0.8 -----
 
-class GigeLoopback : public ::testing::Test {
+class CaptureGigeLoopback : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!testing::FakeGvCamera::installed()) GTEST_FAIL() << "arv-fake-gv-camera-0.8 (aravis-tools) is not installed";
@@ -172,7 +172,7 @@ class GigeLoopback : public ::testing::Test {
 // (Fake_1) cannot carry a custom pattern in Aravis 0.8.26: it resets the buffer's received
 // size before calling the pattern callback and offers no public way to set it, so every
 // such buffer arrives empty (see docs/capture.md).
-TEST(GigeInProcessGvCamera, InjectedPixelPatternIsReadBackExactly) {
+TEST(CaptureGigeInProcess, InjectedPixelPatternIsReadBackExactly) {
   const std::string serial = "FP" + std::to_string(::getpid() % 100000);
   ArvGvFakeCamera* gv_camera = nullptr;
   const auto give_up = Clock::now() + 30000ms;
@@ -215,7 +215,7 @@ TEST(GigeInProcessGvCamera, InjectedPixelPatternIsReadBackExactly) {
   g_object_unref(gv_camera);
 }
 
-TEST_F(GigeLoopback, Receives50FramesWithIncreasingIdsAndExpectedGeometry) {
+TEST_F(CaptureGigeLoopback, Receives50FramesWithIncreasingIdsAndExpectedGeometry) {
   auto source = open("?fps=100");
   const auto frames = read_frames(*source, 50, 10000ms);
   ASSERT_EQ(frames.size(), 50u) << "counters: incomplete " << source->counters().frames_incomplete;
@@ -231,7 +231,7 @@ TEST_F(GigeLoopback, Receives50FramesWithIncreasingIdsAndExpectedGeometry) {
   }
 }
 
-TEST_F(GigeLoopback, ChangesPixelFormatAndSizeThroughTheSource) {
+TEST_F(CaptureGigeLoopback, ChangesPixelFormatAndSizeThroughTheSource) {
   auto source = open("?fps=100&format=RGB8&width=256&height=192");
   auto frames = read_frames(*source, 3, 5000ms);
   ASSERT_EQ(frames.size(), 3u);
@@ -251,7 +251,7 @@ TEST_F(GigeLoopback, ChangesPixelFormatAndSizeThroughTheSource) {
   }
 }
 
-TEST_F(GigeLoopback, ReportsLossWithinOneSecondAndReconnectsByItself) {
+TEST_F(CaptureGigeLoopback, ReportsLossWithinOneSecondAndReconnectsByItself) {
   CaptureThread capture("gige:" + camera_->device_id() + "?fps=50");
   for (int attempt = 0;; ++attempt) {
     try {

@@ -7,7 +7,7 @@
 namespace faceover::capture {
 namespace {
 
-TEST(SourceOpen, DispatchesOnKindAndPassesParseErrorsThrough) {
+TEST(CaptureSourceOpen, DispatchesOnKindAndPassesParseErrorsThrough) {
   // Each kind reaches its own source, which names itself in its error.
   try {
     Source::open("v4l2:/dev/faceover-missing0");
@@ -29,7 +29,7 @@ TEST(SourceOpen, DispatchesOnKindAndPassesParseErrorsThrough) {
   }
 }
 
-TEST(SourceOpen, GigeFakeInterfaceOpensThroughTheSameEntryPoint) {
+TEST(CaptureSourceOpen, GigeFakeInterfaceOpensThroughTheSameEntryPoint) {
   auto source = Source::open(SourceSpec::parse("gige:Fake_1"));
   ASSERT_NE(source, nullptr);
   EXPECT_EQ(source->state(), SourceState::Streaming);
@@ -37,7 +37,7 @@ TEST(SourceOpen, GigeFakeInterfaceOpensThroughTheSameEntryPoint) {
   EXPECT_NE(source->info().description.find("Fake_1"), std::string::npos);
 }
 
-TEST(SourceStateNames, AreDistinct) {
+TEST(CaptureSourceState, AreDistinct) {
   EXPECT_EQ(source_state_name(SourceState::Streaming), "streaming");
   EXPECT_EQ(source_state_name(SourceState::Lost), "lost");
   EXPECT_EQ(source_state_name(SourceState::Reconnecting), "reconnecting");

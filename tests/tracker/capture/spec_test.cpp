@@ -16,7 +16,7 @@ std::string parse_error(const std::string& text) {
   return "(parsed)";
 }
 
-TEST(SourceSpec, ParsesEachKind) {
+TEST(CaptureSpec, ParsesEachKind) {
   const auto gige = SourceSpec::parse("gige:Aravis-Fake-GV01");
   EXPECT_EQ(gige.kind, SourceKind::Gige);
   EXPECT_EQ(gige.target, "Aravis-Fake-GV01");
@@ -31,7 +31,7 @@ TEST(SourceSpec, ParsesEachKind) {
   EXPECT_FALSE(file.loop);
 }
 
-TEST(SourceSpec, ParsesOptions) {
+TEST(CaptureSpec, ParsesOptions) {
   const auto spec = SourceSpec::parse("gige:127.0.0.1?width=640&height=480&fps=59.94&format=bayerrg8");
   EXPECT_EQ(spec.target, "127.0.0.1");
   EXPECT_EQ(spec.settings.width_px, 640);
@@ -43,7 +43,7 @@ TEST(SourceSpec, ParsesOptions) {
   EXPECT_TRUE(file.loop);
 }
 
-TEST(SourceSpec, RoundTripsThroughToString) {
+TEST(CaptureSpec, RoundTripsThroughToString) {
   for (const char* text : {"gige:Fake_1?width=320&height=240&fps=30&format=RGB8", "v4l2:/dev/video0?format=MJPEG",
                            "file:x.mp4?mode=realtime&loop=1", "gige:"}) {
     const auto spec = SourceSpec::parse(text);
@@ -52,7 +52,7 @@ TEST(SourceSpec, RoundTripsThroughToString) {
   }
 }
 
-TEST(SourceSpec, ErrorsNameThePartThatIsWrong) {
+TEST(CaptureSpec, ErrorsNameThePartThatIsWrong) {
   EXPECT_NE(parse_error("").find("empty"), std::string::npos);
   EXPECT_NE(parse_error("camera0").find("no kind"), std::string::npos);
   EXPECT_NE(parse_error("usb:cam").find("unknown kind 'usb'"), std::string::npos);

@@ -22,19 +22,19 @@ std::string open_error(const std::string& spec) {
   return "(opened)";
 }
 
-TEST(V4l2Source, MissingDeviceIsNamed) {
+TEST(CaptureV4l2, MissingDeviceIsNamed) {
   const std::string message = open_error("v4l2:/dev/video-faceover-missing");
   EXPECT_NE(message.find("/dev/video-faceover-missing"), std::string::npos) << message;
   EXPECT_NE(message.find("no such device"), std::string::npos) << message;
 }
 
-TEST(V4l2Source, CharacterDeviceThatIsNotV4l2IsRefused) {
+TEST(CaptureV4l2, CharacterDeviceThatIsNotV4l2IsRefused) {
   const std::string message = open_error("v4l2:/dev/null");
   EXPECT_NE(message.find("/dev/null"), std::string::npos) << message;
   EXPECT_NE(message.find("not a V4L2 device"), std::string::npos) << message;
 }
 
-TEST(V4l2Source, RegularFileAndDirectoryAreNotDeviceNodes) {
+TEST(CaptureV4l2, RegularFileAndDirectoryAreNotDeviceNodes) {
   const auto path = std::filesystem::temp_directory_path() / "faceover_v4l2_not_a_device";
   std::ofstream(path) << "not a camera";
   std::string message = open_error("v4l2:" + path.string());
@@ -44,7 +44,7 @@ TEST(V4l2Source, RegularFileAndDirectoryAreNotDeviceNodes) {
   EXPECT_NE(message.find("not a device node (a directory)"), std::string::npos) << message;
 }
 
-TEST(V4l2Source, FourccMapCoversTheIssueFormatsBothWays) {
+TEST(CaptureV4l2, FourccMapCoversTheIssueFormatsBothWays) {
   EXPECT_EQ(to_v4l2_fourcc(PixelFormat::Yuyv), V4L2_PIX_FMT_YUYV);
   EXPECT_EQ(to_v4l2_fourcc(PixelFormat::Mjpeg), V4L2_PIX_FMT_MJPEG);
   EXPECT_EQ(to_v4l2_fourcc(PixelFormat::Nv12), V4L2_PIX_FMT_NV12);
@@ -61,7 +61,7 @@ TEST(V4l2Source, FourccMapCoversTheIssueFormatsBothWays) {
   EXPECT_FALSE(from_v4l2_fourcc(V4L2_PIX_FMT_H264).has_value());
 }
 
-TEST(V4l2Source, KernelTimestampUsedOnlyWhenMonotonic) {
+TEST(CaptureV4l2, KernelTimestampUsedOnlyWhenMonotonic) {
   const uint64_t dequeued = 50'000'000'000ULL;
   EXPECT_EQ(v4l2_timestamp_ns(V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC, 49, 900'000, dequeued), 49'900'000'000ULL);
   EXPECT_EQ(v4l2_timestamp_ns(V4L2_BUF_FLAG_TIMESTAMP_COPY, 49, 900'000, dequeued), dequeued);

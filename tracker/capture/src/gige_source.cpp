@@ -249,7 +249,10 @@ class GigeSource final : public Source {
       arv_camera_get_width_bounds(camera_, &wmin, &wmax, err.out());
       if (!err) arv_camera_get_height_bounds(camera_, &hmin, &hmax, err.out());
       if (err) throw Error(where() + ": cannot read the size bounds: " + err.message());
-      const int width = settings.width_px.value_or(0), height = settings.height_px.value_or(0);
+      gint x = 0, y = 0, current_width = 0, current_height = 0;
+      arv_camera_get_region(camera_, &x, &y, &current_width, &current_height, nullptr);
+      const int width = settings.width_px.value_or(current_width);
+      const int height = settings.height_px.value_or(current_height);
       if (width < wmin || width > wmax)
         throw Error(where() + ": setting 'width' " + std::to_string(width) + " is outside " +
                     std::to_string(wmin) + ".." + std::to_string(wmax));
