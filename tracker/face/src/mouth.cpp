@@ -43,26 +43,34 @@ MouthMeasurement measure_mouth(const cv::Mat& bgr, cv::Rect region, double es, c
   region &= cv::Rect(0, 0, bgr.cols, bgr.rows);
   if (region.width < 3 || region.height < 3) return out;
   const cv::Mat roi = bgr(region);
+  // sum = r + g + b (so m = sum/3) and 3g, as 16-bit planes.
+  cv::Mat ch[3], b16, g16, r16;
+  cv::split(roi, ch);
+  ch[0].convertTo(b16, CV_16S);
+  ch[1].convertTo(g16, CV_16S);
+  ch[2].convertTo(r16, CV_16S);
+  const cv::Mat sum = b16 + g16 + r16;
   double gain = 1.0;
   if (t.normalise_to_m > 0) {
-    // Median of m over the region from its histogram.
-    std::vector<int> hist(256, 0);
-    for (int y = 0; y < roi.rows; ++y) {
-      const auto* p = roi.ptr<cv::Vec3b>(y);
-      for (int x = 0; x < roi.cols; ++x) ++hist[size_t((p[x][0] + p[x][1] + p[x][2]) / 3)];
-    }
-    const std::size_t half = roi.total() / 2;
-    std::size_t acc = 0;
+    // Median of m = sum/3 over the region, from its histogram.
+    cv::Mat m8;
+    sum.convertTo(m8, CV_8U, 1.0 / 3.0);
+    const int channels[] = {0}, hist_size[] = {256};
+    const float range[] = {0, 256};
+    const float* ranges[] = {range};
+    cv::Mat hist;
+    cv::calcHist(&m8, 1, channels, cv::Mat(), hist, 1, hist_size, ranges);
+    const double half = 0.5 * double(roi.total());
+    double acc = 0;
     int median = 0;
-    while (median < 255 && (acc += size_t(hist[size_t(median)])) <= half) ++median;
+    while (median < 255 && (acc += hist.at<float>(median)) <= half) ++median;
     gain = t.normalise_to_m / std::max(1, median);
   }
-  cv::Mat inside(region.size(), CV_8UC1);
-  for (int y = 0; y < roi.rows; ++y) {
-    const auto* p = roi.ptr<cv::Vec3b>(y);
-    auto* q = inside.ptr<uchar>(y);
-    for (int x = 0; x < roi.cols; ++x) q[x] = lyons_inside_mouth_scaled(p[x][2], p[x][1], p[x][0], gain) ? 255 : 0;
-  }
+  // Lyons: m·gain < 70 ⇔ sum < 210/gain; g < m ⇔ 3g < sum.
+  cv::Mat dark, green_low, inside;
+  cv::compare(sum, 210.0 / gain, dark, cv::CMP_LT);
+  cv::compare(g16 * 3, sum, green_low, cv::CMP_LT);
+  cv::bitwise_and(dark, green_low, inside);
   // Fig. 7: a single dilate and erode.
   const cv::Mat k = cv::getStructuringElement(cv::MORPH_RECT, {3, 3});
   cv::dilate(inside, inside, k);
@@ -70,19 +78,13 @@ MouthMeasurement measure_mouth(const cv::Mat& bgr, cv::Rect region, double es, c
   out.inside_mask = inside;
   out.pixel_count = cv::countNonZero(inside);
   if (out.pixel_count == 0) return out;
-  std::vector<int> cols(size_t(roi.cols), 0), rows(size_t(roi.rows), 0);
-  double sx = 0, sy = 0;
-  for (int y = 0; y < roi.rows; ++y) {
-    const auto* q = inside.ptr<uchar>(y);
-    for (int x = 0; x < roi.cols; ++x)
-      if (q[x]) {
-        ++cols[size_t(x)];
-        ++rows[size_t(y)];
-        sx += x;
-        sy += y;
-      }
-  }
-  const double mx = sx / out.pixel_count, my = sy / out.pixel_count;
+  // Horizontal and vertical distributions (mouth pixels per column / row) and the mean.
+  cv::Mat col_sum, row_sum;
+  cv::reduce(inside / 255, col_sum, 0, cv::REDUCE_SUM, CV_32S);
+  cv::reduce(inside / 255, row_sum, 1, cv::REDUCE_SUM, CV_32S);
+  const std::vector<int> cols(col_sum.begin<int>(), col_sum.end<int>()), rows(row_sum.begin<int>(), row_sum.end<int>());
+  const cv::Moments mo = cv::moments(inside, true);
+  const double mx = mo.m10 / mo.m00, my = mo.m01 / mo.m00;
   auto floor_of = [&](const std::vector<int>& d) {
     return int(std::floor(t.peak_floor_fraction * *std::max_element(d.begin(), d.end())));
   };
@@ -94,19 +96,21 @@ MouthMeasurement measure_mouth(const cv::Mat& bgr, cv::Rect region, double es, c
   out.width = out.bounds_px.width / es;
   out.height = out.bounds_px.height / es;
   // Fig. 7 feedback: per column, the top- and bottom-most pixels, dilated once.
-  cv::Mat outline = cv::Mat::zeros(inside.size(), CV_8UC1);
-  for (int x = 0; x < inside.cols; ++x) {
-    int top = -1, bottom = -1;
-    for (int y = 0; y < inside.rows; ++y)
-      if (inside.at<uchar>(y, x)) {
-        if (top < 0) top = y;
-        bottom = y;
+  std::vector<int> top(size_t(inside.cols), -1), bottom(size_t(inside.cols), -1);
+  for (int y = 0; y < inside.rows; ++y) {
+    const uchar* q = inside.ptr<uchar>(y);
+    for (int x = 0; x < inside.cols; ++x)
+      if (q[x]) {
+        if (top[size_t(x)] < 0) top[size_t(x)] = y;
+        bottom[size_t(x)] = y;
       }
-    if (top >= 0) {
-      outline.at<uchar>(top, x) = 255;
-      outline.at<uchar>(bottom, x) = 255;
-    }
   }
+  cv::Mat outline = cv::Mat::zeros(inside.size(), CV_8UC1);
+  for (int x = 0; x < inside.cols; ++x)
+    if (top[size_t(x)] >= 0) {
+      outline.at<uchar>(top[size_t(x)], x) = 255;
+      outline.at<uchar>(bottom[size_t(x)], x) = 255;
+    }
   cv::dilate(outline, outline, k);
   out.outline_mask = outline;
   out.open = out.height >= t.open_height;

@@ -104,7 +104,7 @@ struct TrackerConfig {
   HeadSideScan head_scan{};
   double skin_luma_weight = 0.25;
   MouthThresholds mouth{};
-  double wrinkle_c_per_neutral = 0.25;  ///< c = this × the neutral frame's score
+  double wrinkle_c_per_neutral = 0.15;  ///< c = this × the neutral frame's score
   double wrinkle_beta = 0.95;
   std::size_t wrinkle_interval_frames = 100;
   bool normalise_illumination = false;  ///< beyond the paper, before the wrinkle detectors
