@@ -3,6 +3,7 @@
 // (tests/data/tracker/README.md), bad input, and the actor profile round trip.
 #include "faceover/tracker/tracker.h"
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -121,6 +122,23 @@ TEST_F(RealFootage, MouthOpenOrClosedRightOnAtLeast90PercentOfMarkedFrames) {
     ++n;
   }
   EXPECT_GE(open, 5);  // the sample has open mouths: "always closed" cannot pass
+  EXPECT_GE(double(ok) / n, 0.90) << ok << " of " << n;
+}
+
+TEST_F(RealFootage, MouthOpenOrClosedRightOnHeldOutFrames) {
+  // Ten more frames marked after the mouth's parameters were chosen (README.md).
+  std::ifstream in(std::string(FACEOVER_SOURCE_DIR) + "/tests/data/tracker/cap12_mouth_holdout.csv");
+  std::string line;
+  std::getline(in, line);
+  int ok = 0, n = 0;
+  while (std::getline(in, line)) {
+    int frame = 0, open = 0;
+    if (std::sscanf(line.c_str(), "%d,%d", &frame, &open) != 2) continue;
+    const Observation& o = (*obs_)[std::size_t(frame)];
+    ok += o.found && o.mouth_open == (open == 1);
+    ++n;
+  }
+  ASSERT_EQ(n, 10);
   EXPECT_GE(double(ok) / n, 0.90) << ok << " of " << n;
 }
 
