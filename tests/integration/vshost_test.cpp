@@ -382,6 +382,22 @@ TEST(Vshost, ParamsAreAppliedBeforeTheFirstTick) {
   expect_rgba(read_part(s.path("clear/frame_000000.exr"), "avatar").at(12, 6), {0, 0, 0, 0}, "clear");
 }
 
+TEST(Vshost, LayerBreakingThePremultiplicationRuleIsDropped) {
+  Scratch s("invalid");
+  const std::string plate = write_plate(s, 16, 8, cv::Scalar::all(128));
+  const Result r = vshost({"--plugin", kPattern, "--plate", plate, "--param", "mode=invalid", "--frames", "2", "--out",
+                           s.path("out")});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const double p = srgb_to_linear(128 / 255.0);
+  // Plate only, everywhere: the bottom-left opaque quadrant is gone too.
+  expect_rgba(read_part(s.path("out/frame_000001.exr"), "composite").at(2, 6), {p, p, p, 1}, "BL");
+  expect_rgba(read_part(s.path("out/frame_000001.exr"), "avatar").at(2, 6), {0, 0, 0, 0}, "avatar BL");
+  EXPECT_EQ(read_jsonl(s.path("out/faces.jsonl"))[1]["layer_composited"], false);
+  EXPECT_NE(r.err.find("tick 0: the layer breaks the ABI pixel rules (RGB non-zero where alpha is 0 at pixel (0, 0))"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST(Vshost, UnknownParamIsAUsageErrorListingValidNames) {
   const Result r = vshost({"--plugin", kPattern, "--param", "gian=2", "--frames", "1"});
   EXPECT_EQ(r.rc, 2);
@@ -405,7 +421,7 @@ TEST(Vshost, ValueThePluginRefusesIsARuntimeErrorNamingTheParam) {
   const Result r = vshost({"--plugin", kPattern, "--param", "mode=bogus", "--frames", "1", "--width", "8", "--height", "8"});
   EXPECT_EQ(r.rc, 1);
   EXPECT_NE(r.err.find("set_param('mode') returned VSP_ERR_OUT_OF_RANGE"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("mode must be 'quadrants' or 'clear'"), std::string::npos) << r.err;  // the plugin's own log
+  EXPECT_NE(r.err.find("mode must be 'quadrants', 'clear' or 'invalid'"), std::string::npos) << r.err;  // the plugin's own log
 }
 
 TEST(Vshost, ListParamsPrintsTheTable) {
@@ -476,6 +492,9 @@ TEST(Vshost, MissingBadMajorAndNonPluginSharedObjectsAreRefused) {
   r = vshost({"--plugin", VSP_TEST_BADMAJOR});
   EXPECT_EQ(r.rc, 1);
   EXPECT_NE(r.err.find("built for VSP ABI 2.0, but this host implements 1.0"), std::string::npos) << r.err;
+  r = vshost({"--plugin", VSP_TEST_TRUNCATED});
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("smaller than VspPluginApi 1.0"), std::string::npos) << r.err;
 }
 
 TEST(Vshost, BadFlagsAreUsageErrors) {

@@ -17,27 +17,6 @@
 namespace faceover::host {
 namespace {
 
-// The ABI's pixel rules: finite, alpha in [0, 1], RGB 0 where alpha is 0. Returns
-// an empty string if the layer keeps them, else what is wrong at the first bad pixel.
-std::string check_layer(const ImageRGBA& layer) {
-  const float* p = layer.pixels.data();
-  const size_t n = layer.pixels.size();
-  for (size_t i = 0; i < n; i += 4) {
-    const float a = p[i + 3];
-    const bool finite = std::isfinite(p[i]) && std::isfinite(p[i + 1]) && std::isfinite(p[i + 2]) && std::isfinite(a);
-    const bool alpha_ok = a >= 0.0f && a <= 1.0f;
-    const bool premult_ok = a != 0.0f || (p[i] == 0.0f && p[i + 1] == 0.0f && p[i + 2] == 0.0f);
-    if (!finite || !alpha_ok || !premult_ok) {
-      const size_t px = i / 4;
-      const auto x = static_cast<int>(px % static_cast<size_t>(layer.width_px));
-      const auto y = static_cast<int>(px / static_cast<size_t>(layer.width_px));
-      return std::string(!finite ? "a non-finite value" : !alpha_ok ? "alpha outside [0, 1]" : "RGB non-zero where alpha is 0") +
-             " at pixel (" + std::to_string(x) + ", " + std::to_string(y) + ")";
-    }
-  }
-  return {};
-}
-
 int preview_fourcc(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -143,7 +122,7 @@ RunSummary run_session(const HostOptions& options, const colour::ColourConfig& c
     if (!use_layer) {
       logger.warning("tick " + std::to_string(tick.tick_index) + " (" + record.timecode.to_string() + "): process returned " +
                      vsp_result_name(record.plugin_result) + "; compositing the plate without a layer");
-    } else if (const std::string bad = check_layer(layer); !bad.empty()) {
+    } else if (const std::string bad = layer_rule_violation(layer); !bad.empty()) {
       logger.warning("tick " + std::to_string(tick.tick_index) + ": the layer breaks the ABI pixel rules (" + bad +
                      "); compositing the plate without it");
       use_layer = false;

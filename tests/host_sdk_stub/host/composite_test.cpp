@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "faceover/support/error.h"
 
 using faceover::host::composite_over;
@@ -42,4 +44,20 @@ TEST(Composite, KeepsSceneLinearValuesAboveOne) {
 TEST(Composite, SizeMismatchIsAnError) {
   ImageRGBA out;
   EXPECT_THROW(composite_over(ImageRGBA(2, 2), ImageRGBA(2, 3), out), faceover::Error);
+}
+
+TEST(Composite, LayerRuleViolationsAreFoundAndLocated) {
+  ImageRGBA ok(4, 2);
+  ok.at(1, 1)[0] = 0.5f;
+  ok.at(1, 1)[3] = 0.5f;
+  EXPECT_EQ(faceover::host::layer_rule_violation(ok), "");
+  ImageRGBA glow = ok;
+  glow.at(2, 1)[1] = 0.1f;  // colour where alpha is 0: not premultiplied
+  EXPECT_EQ(faceover::host::layer_rule_violation(glow), "RGB non-zero where alpha is 0 at pixel (2, 1)");
+  ImageRGBA over = ok;
+  over.at(3, 0)[3] = 1.5f;
+  EXPECT_EQ(faceover::host::layer_rule_violation(over), "alpha outside [0, 1] at pixel (3, 0)");
+  ImageRGBA nan = ok;
+  nan.at(0, 1)[2] = std::nanf("");
+  EXPECT_EQ(faceover::host::layer_rule_violation(nan), "a non-finite value at pixel (0, 1)");
 }

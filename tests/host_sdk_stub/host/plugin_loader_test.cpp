@@ -190,3 +190,8 @@ TEST(PluginLoader, ThrowingPluginReturnsInternalAndLogs) {
   tick.tick_index = 2;
   EXPECT_EQ(inst.process(tick, nullptr, l, face), VSP_OK);
 }
+
+TEST(PluginLoader, TableTooSmallForVersionOneIsRefusedFromStructSize) {
+  const std::string msg = load_error(VSP_TEST_TRUNCATED);
+  EXPECT_NE(msg.find("API table struct_size 88 is smaller than VspPluginApi 1.0 (96 bytes)"), std::string::npos) << msg;
+}

@@ -10,8 +10,10 @@
  *   fap       int    3..68, default 3   the FAP number the face record carries
  *   br_alpha  double 0..1, default 0.25 the bottom-right quadrant's alpha
  *   gain      double 0..4, default 1    scales the bottom-right quadrant's RGB
- *   mode      string "quadrants" | "clear", default "quadrants"; "clear" writes a
- *             fully transparent layer with tracked = 0
+ *   mode      string "quadrants" | "clear" | "invalid", default "quadrants"; "clear"
+ *             writes a fully transparent layer with tracked = 0; "invalid" breaks the
+ *             ABI's premultiplication rule (RGB 0.5 in the alpha-0 quadrant) so a host
+ *             can be seen to drop the layer
  * Face record per tick: tracked 1, confidence 0.75, latency 2 frames, FAP `fap` =
  * 100 + tick_index (only that FAP present), fapu (1, 2, 3, 4, 5), source_sequence
  * = 1000 + tick_index, source_timestamp_ns = host_time_ns - 1000, the tick's timecode.
@@ -28,6 +30,7 @@ typedef struct VspInstance_ {
   int64_t fap;
   double br_alpha, gain;
   int clear;
+  int invalid;
 } PatternInstance;
 
 static VspHostApi g_host; /* copied at get_api; read-only afterwards */
@@ -41,7 +44,7 @@ static const VspParamInfo kParams[] = {
     {sizeof(VspParamInfo), VSP_PARAM_INT, "fap", "FAP number", "The MPEG-4 FAP number (3..68) the face record carries.", 3, 68, 3, "", 0, 0},
     {sizeof(VspParamInfo), VSP_PARAM_DOUBLE, "br_alpha", "Bottom-right alpha", "Coverage of the bottom-right quadrant (0..1).", 0, 1, 0.25, "", 0, 0},
     {sizeof(VspParamInfo), VSP_PARAM_DOUBLE, "gain", "Gain", "Scale of the bottom-right quadrant's premultiplied RGB.", 0, 4, 1, "", 0, 0},
-    {sizeof(VspParamInfo), VSP_PARAM_STRING, "mode", "Mode", "quadrants, or clear for a transparent layer.", 0, 0, 0, "quadrants", 0, 0},
+    {sizeof(VspParamInfo), VSP_PARAM_STRING, "mode", "Mode", "quadrants; clear for a transparent layer; invalid for a non-premultiplied one.", 0, 0, 0, "quadrants", 0, 0},
 };
 
 static VspResult create(const VspInstanceDesc *desc, VspInstance *out) {
@@ -81,10 +84,15 @@ static VspResult set_param(VspInstance p, uint32_t index, const VspParamValue *v
       return VSP_OK;
     case 4:
       if (v->s == NULL) return VSP_ERR_INVALID_ARG;
-      if (strcmp(v->s, "quadrants") == 0) p->clear = 0;
-      else if (strcmp(v->s, "clear") == 0) p->clear = 1;
-      else {
-        log_msg(VSP_LOG_ERROR, "pattern: mode must be 'quadrants' or 'clear'");
+      p->clear = 0;
+      p->invalid = 0;
+      if (strcmp(v->s, "quadrants") == 0) {
+      } else if (strcmp(v->s, "clear") == 0) {
+        p->clear = 1;
+      } else if (strcmp(v->s, "invalid") == 0) {
+        p->invalid = 1;
+      } else {
+        log_msg(VSP_LOG_ERROR, "pattern: mode must be 'quadrants', 'clear' or 'invalid'");
         return VSP_ERR_OUT_OF_RANGE;
       }
       return VSP_OK;
@@ -114,7 +122,8 @@ static VspResult process(VspInstance p, const VspTick *tick, const VspImage *pro
   /* quad[q]: 0 top-left, 1 top-right, 2 bottom-left, 3 bottom-right. */
   {
     const float a = (float)p->br_alpha, g = (float)p->gain;
-    const float q[4][4] = {{0, 0, 0, 0},
+    const float t = p->invalid ? 0.5f : 0.0f; /* "invalid": colour under zero alpha */
+    const float q[4][4] = {{t, t, t, 0},
                            {0.25f, 0.125f, 0.0625f, 0.5f},
                            {0.8f, 0.2f, 0.1f, 1.0f},
                            {a * 0.2f * g, a * 0.4f * g, a * 0.6f * g, a}};
