@@ -43,8 +43,9 @@ SkinModel SkinModel::sample(const cv::Mat& bgr, cv::Rect region, double luma_wei
   for (int y = 0; y < region.height; ++y)
     for (int x = 0; x < region.width; ++x)
       if (keep.at<uchar>(y, x)) {
-        const double d = model.distance(bgr(region).at<cv::Vec3b>(y, x));
-        sum_sq += d * d;
+        const cv::Vec3b v = ycrcb.at<cv::Vec3b>(y, x);  // Y', Cr, Cb
+        const double dy = luma_weight * (v[0] - m[0]), dr = v[1] - m[1], db = v[2] - m[2];
+        sum_sq += dy * dy + dr * dr + db * db;
       }
   model.max_distance_ = std::max(min_distance, spread_k * std::sqrt(sum_sq / n));
   return model;
