@@ -17,7 +17,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
+#include <csignal>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -628,4 +630,48 @@ TEST(Vshost, RealVideoPlateAdvancesOneFramePerTick) {
   // The check can tell a held frame from an advancing one: the sampled quadrant moves.
   const cv::Rect tl(0, 0, frames[0].cols / 2, frames[0].rows / 2);
   EXPECT_GT(cv::norm(frames[0](tl), frames[2](tl), cv::NORM_L1), 0.0);
+}
+
+TEST(Vshost, KilledMidRunLeavesOnlyWholeRecordsAndWholeFrames) {
+  Scratch s("crash");
+  const std::string out = s.path("out");
+  const std::string program = VSHOST_PATH;
+  const std::vector<std::string> args{program, "--plugin", kPattern, "--realtime", "--fps", "25", "--frames", "100000",
+                                      "--width", "64", "--height", "32", "--out", out, "--log-level", "error"};
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(program.c_str(), argv.data());
+    ::_exit(127);
+  }
+  // Wait until a few records exist, then kill without warning (no cleanup runs).
+  const fs::path jsonl = fs::path(out) / "faces.jsonl";
+  for (int i = 0; i < 600; ++i) {
+    const std::string so_far = slurp(jsonl);
+    if (std::count(so_far.begin(), so_far.end(), '\n') >= 5) break;
+    ::usleep(10'000);
+  }
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  const std::string text = slurp(jsonl);
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n');
+  const auto rec = read_jsonl(jsonl.string());
+  ASSERT_GE(rec.size(), 5u);
+  for (size_t t = 0; t < rec.size(); ++t) EXPECT_EQ(rec[t]["tick"], t);
+  // Every EXR under its final name is complete (atomic rename); only a temporary may be partial.
+  int frames = 0;
+  for (const auto& e : fs::directory_iterator(out)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("frame_", 0) == 0 && e.path().extension() == ".exr") {
+      ++frames;
+      EXPECT_NO_THROW(read_part(e.path().string(), "avatar")) << n;
+    }
+  }
+  // Each record is written after its frame, so every record has its frame.
+  EXPECT_GE(frames, static_cast<int>(rec.size()));
 }

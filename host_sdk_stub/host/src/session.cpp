@@ -76,6 +76,17 @@ RunSummary run_session(const HostOptions& options, const colour::ColourConfig& c
     if (ec || !std::filesystem::is_directory(out_dir)) {
       throw Error("--out '" + out_dir.string() + "': cannot create the directory" + (ec ? ": " + ec.message() : ""));
     }
+    size_t stale = 0;
+    for (const auto& e : std::filesystem::directory_iterator(out_dir, ec)) {
+      const std::string n = e.path().filename().string();
+      if (n.rfind("frame_", 0) == 0 && e.path().extension() == ".exr") ++stale;
+    }
+    if (stale > 0) {
+      // Never delete what the operator may want; say that it is there.
+      logger.warning("--out '" + out_dir.string() + "' already holds " + std::to_string(stale) +
+                     " frame_*.exr file(s); this run overwrites frames 0.." + std::to_string(options.frames - 1) +
+                     " and leaves any others as they are");
+    }
     sidecar.emplace(out_dir / "faces.jsonl");
     set_exr_thread_count(static_cast<int>(std::thread::hardware_concurrency()));
   }
