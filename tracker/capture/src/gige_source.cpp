@@ -429,11 +429,13 @@ class GigeSource final : public Source {
   // Converts one popped buffer; nullopt for a buffer that is not delivered.
   std::optional<Frame> take(ArvBuffer* buffer, uint64_t popped_ns) {
     const ArvBufferStatus status = arv_buffer_get_status(buffer);
+    // Every buffer the camera sent advances the sequence, delivered or not, so an
+    // incomplete frame is counted once (incomplete), not again as an id gap (missing).
+    track_sequence(arv_buffer_get_frame_id(buffer));
     if (status != ARV_BUFFER_STATUS_SUCCESS) {
       ++counters_.frames_incomplete;
       if (!options_.deliver_incomplete || status != ARV_BUFFER_STATUS_MISSING_PACKETS) return std::nullopt;
     }
-    track_sequence(arv_buffer_get_frame_id(buffer));
 
     const auto format = from_arv(arv_buffer_get_image_pixel_format(buffer));
     const int width = arv_buffer_get_image_width(buffer);

@@ -288,10 +288,13 @@ class V4l2Source final : public Source {
   std::optional<Frame> take(const v4l2_buffer& buffer, uint64_t dequeued_ns) {
     if (buffer.index >= mappings_.size()) return std::nullopt;
     if (have_sequence_ && buffer.sequence > last_sequence_ + 1) counters_.frames_missing += buffer.sequence - last_sequence_ - 1;
-    const bool advanced = !have_sequence_ || buffer.sequence > last_sequence_;
+    // Our sequence follows the driver's but never goes back (driver counter reset, reopen).
+    uint64_t sequence = sequence_base_ + buffer.sequence;
+    if (numbered_any_ && sequence <= sequence_) sequence = sequence_ + 1;
+    sequence_ = sequence;
+    numbered_any_ = true;
     have_sequence_ = true;
     last_sequence_ = buffer.sequence;
-    sequence_ = advanced ? sequence_base_ + buffer.sequence : sequence_ + 1;
     if ((buffer.flags & V4L2_BUF_FLAG_ERROR) != 0) {
       ++counters_.frames_incomplete;
       if (!options_.deliver_incomplete) return std::nullopt;
@@ -338,7 +341,7 @@ class V4l2Source final : public Source {
     ++counters_.losses;
     backoff_ns_ = static_cast<uint64_t>(options_.reconnect_backoff_initial.count()) * 1'000'000ULL;
     next_attempt_ns_ = monotonic_now_ns() + backoff_ns_;
-    sequence_base_ = sequence_ + 1;
+    sequence_base_ = numbered_any_ ? sequence_ + 1 : 0;
     disconnect();
   }
 
@@ -385,6 +388,7 @@ class V4l2Source final : public Source {
   uint32_t last_sequence_ = 0;
   uint64_t sequence_base_ = 0;
   uint64_t sequence_ = 0;
+  bool numbered_any_ = false;
 };
 
 }  // namespace

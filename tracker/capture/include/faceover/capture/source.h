@@ -44,9 +44,10 @@ std::string_view source_state_name(SourceState state);
 /// Counters since open(); they never decrease.
 struct SourceCounters {
   uint64_t frames_delivered = 0;   ///< frames returned by read()
-  uint64_t frames_incomplete = 0;  ///< buffers flagged incomplete/corrupt by the transport
-  uint64_t frames_missing = 0;     ///< frames missing from the device's sequence (id gaps)
-                                   ///< plus buffers the transport could not fill at all
+  uint64_t frames_incomplete = 0;  ///< frames that arrived incomplete/corrupt (dropped unless
+                                   ///< OpenOptions::deliver_incomplete)
+  uint64_t frames_missing = 0;     ///< frames that never arrived: gaps in the device's frame
+                                   ///< ids (camera or transport dropped them)
   uint64_t frames_skipped = 0;     ///< realtime file playback: frames skipped as late
   uint64_t losses = 0;             ///< times the device was declared lost
   uint64_t reconnects = 0;         ///< successful reopens after a loss
