@@ -89,6 +89,7 @@ Conformed conform(const Head& generic, const std::map<std::string, glm::vec3>& t
   const glm::vec3 lower = out.field.displacement(centroid(Part::LowerTeeth));
   translate(Part::LowerTeeth, lower);
   translate(Part::Tongue, lower);
+  translate(Part::MouthCavity, out.field.displacement(centroid(Part::MouthCavity)));
   for (auto& [id, loc] : h.fdps)
     if (!loc.part) loc.position += out.field.displacement(generic.fdps.at(id).position);
   h.refresh_fdp_positions();

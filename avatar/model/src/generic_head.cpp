@@ -489,12 +489,11 @@ render::Mesh make_teeth(float y_top, float y_bottom, float z_front, glm::vec2 uv
   return m;
 }
 
-render::Mesh make_tongue(float y, float z, glm::vec2 uv0) {
+// An ellipsoid (tongue, mouth cavity) with its axis along z: vertex 0 is the front pole.
+render::Mesh make_ellipsoid(glm::vec3 c, glm::vec3 r, glm::vec2 uv0) {
   render::Mesh m;
   const int rings = 12, segs = 24;
-  const glm::vec3 c(0, y, z), r(0.019f, 0.0055f, 0.026f);
-  // Axis along z so vertex 0 is the tip (front pole).
-  m.positions.push_back(c + glm::vec3(0, 0, r.z));
+    m.positions.push_back(c + glm::vec3(0, 0, r.z));
   m.uvs.push_back(uv0);
   for (int i = 1; i < rings; ++i)
     for (int s = 0; s < segs; ++s) {
@@ -682,7 +681,8 @@ Head generate_generic_head(const GenericHeadOptions& options) {
   const float tz = mouth_front.z - 0.011f;
   head.parts.push_back({Part::UpperTeeth, make_teeth(kMouthY + 0.0085f, kMouthY - 0.0003f, tz, {0.65f, 0.82f})});
   head.parts.push_back({Part::LowerTeeth, make_teeth(kMouthY - 0.0009f, kMouthY - 0.0090f, tz - 0.0012f, {0.65f, 0.87f})});
-  head.parts.push_back({Part::Tongue, make_tongue(kMouthY - 0.0085f, tz - 0.027f, {0.76f, 0.82f})});
+  head.parts.push_back({Part::Tongue, make_ellipsoid({0.0f, kMouthY - 0.0085f, tz - 0.027f}, {0.019f, 0.0055f, 0.026f}, {0.76f, 0.82f})});
+  head.parts.push_back({Part::MouthCavity, make_ellipsoid({0.0f, kMouthY - 0.004f, tz - 0.021f}, {0.028f, 0.0135f, 0.024f}, {0.84f, 0.82f})});
   for (auto& hp : head.parts)
     if (hp.part != Part::Skin) compute_normals(hp.mesh);
 
@@ -856,6 +856,7 @@ Head generate_generic_head(const GenericHeadOptions& options) {
     const auto& hp = head.parts[k];
     glm::vec4 c = paint.lin(236, 230, 214);
     if (hp.part == Part::Tongue) c = paint.lin(176, 92, 92);
+    if (hp.part == Part::MouthCavity) c = paint.lin(62, 24, 26);
     if (hp.part == Part::Skin) c = paint.lin(214, 168, 146);
     cols.emplace_back(hp.mesh.positions.size(), c);
     meshes.push_back(&hp.mesh);

@@ -16,15 +16,17 @@ const char* part_name(Part part) {
     case Part::UpperTeeth: return "upper_teeth";
     case Part::LowerTeeth: return "lower_teeth";
     case Part::Tongue: return "tongue";
+    case Part::MouthCavity: return "mouth_cavity";
   }
   return "unknown";
 }
 
 Part part_from_name(const std::string& name) {
-  for (Part p : {Part::Skin, Part::LeftEye, Part::RightEye, Part::UpperTeeth, Part::LowerTeeth, Part::Tongue})
+  for (Part p : {Part::Skin, Part::LeftEye, Part::RightEye, Part::UpperTeeth, Part::LowerTeeth, Part::Tongue,
+                 Part::MouthCavity})
     if (name == part_name(p)) return p;
   throw Error("unknown head part '" + name +
-              "' (expected skin, left_eye, right_eye, upper_teeth, lower_teeth or tongue)");
+              "' (expected skin, left_eye, right_eye, upper_teeth, lower_teeth, tongue or mouth_cavity)");
 }
 
 const HeadPart& Head::part(Part p) const {

@@ -89,7 +89,7 @@ TEST(Conform, EyeballsAndTeethMoveRigidly) {
   const Head& g = testing::generic_head();
   const auto t = targets();
   const Conformed c = conform(g, t);
-  for (Part p : {Part::LeftEye, Part::RightEye, Part::UpperTeeth, Part::LowerTeeth, Part::Tongue}) {
+  for (Part p : {Part::LeftEye, Part::RightEye, Part::UpperTeeth, Part::LowerTeeth, Part::Tongue, Part::MouthCavity}) {
     const auto& a = g.part(p).mesh.positions;
     const auto& b = c.head.part(p).mesh.positions;
     const glm::vec3 shift = b[0] - a[0];

@@ -15,7 +15,7 @@ namespace {
 TEST(GenericHead, HasSkinOfThousandsOfVerticesAndSeparateRigidParts) {
   const Head& h = testing::generic_head();
   EXPECT_GT(h.part(Part::Skin).mesh.positions.size(), 5000u);
-  for (Part p : {Part::LeftEye, Part::RightEye, Part::UpperTeeth, Part::LowerTeeth, Part::Tongue})
+  for (Part p : {Part::LeftEye, Part::RightEye, Part::UpperTeeth, Part::LowerTeeth, Part::Tongue, Part::MouthCavity})
     EXPECT_GT(h.part(p).mesh.indices.size(), 100u) << part_name(p);
   EXPECT_NO_THROW(h.validate("generic"));
   // Every vertex is used by a triangle (mesh files drop unused ones).
@@ -109,6 +109,26 @@ TEST(GenericHead, LipsAreNotJoinedAlongTheMouthLine) {
       }
     }
   }
+}
+
+TEST(GenericHead, MouthCavityAndTeethSitBehindTheLips) {
+  const Head& h = testing::generic_head();
+  const float lips_z = std::min(h.fdps.at("8.1").position.z, h.fdps.at("8.2").position.z);
+  const float corner_x = h.fdps.at("8.3").position.x;
+  for (Part p : {Part::MouthCavity, Part::UpperTeeth, Part::LowerTeeth, Part::Tongue})
+    for (const auto& q : h.part(p).mesh.positions) {
+      ASSERT_LT(q.z, lips_z - 0.003f) << part_name(p);
+      // Teeth and tongue within the mouth's width; the cavity a little wider (so the
+      // open corners show it) but well inside the cheeks (the face is ~130 mm wide).
+      ASSERT_LT(std::abs(q.x), corner_x + (p == Part::MouthCavity ? 0.006f : 0.002f)) << part_name(p);
+    }
+  // The cavity encloses the teeth vertically.
+  float cy0 = 1, cy1 = -1, ty0 = 1, ty1 = -1;
+  for (const auto& q : h.part(Part::MouthCavity).mesh.positions) cy0 = std::min(cy0, q.y), cy1 = std::max(cy1, q.y);
+  for (Part p : {Part::UpperTeeth, Part::LowerTeeth})
+    for (const auto& q : h.part(p).mesh.positions) ty0 = std::min(ty0, q.y), ty1 = std::max(ty1, q.y);
+  EXPECT_LT(cy0, ty0);
+  EXPECT_GT(cy1, ty1);
 }
 
 TEST(GenericHead, HeadIsUnwrappedCylindricallyAboutY) {

@@ -10,7 +10,7 @@ namespace faceover::model {
 namespace {
 
 TEST(Head, PartNamesRoundTripAndUnknownNamesFail) {
-  for (Part p : {Part::Skin, Part::LeftEye, Part::RightEye, Part::UpperTeeth, Part::LowerTeeth, Part::Tongue})
+  for (Part p : {Part::Skin, Part::LeftEye, Part::RightEye, Part::UpperTeeth, Part::LowerTeeth, Part::Tongue, Part::MouthCavity})
     EXPECT_EQ(part_from_name(part_name(p)), p);
   try {
     (void)part_from_name("nose");

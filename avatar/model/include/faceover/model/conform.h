@@ -16,7 +16,8 @@
 // The skin (head, neck, ears) is deformed vertex by vertex. The eyeballs are
 // translated by the displacement of their pupils (3.5/3.6, which are centres), the
 // upper teeth by the displacement at their centroid, the lower teeth and tongue by
-// the displacement at the lower teeth's centroid: rigidly, so they keep their shape.
+// the displacement at the lower teeth's centroid, the mouth cavity by the displacement
+// at its centroid: rigidly, so they keep their shape.
 //
 // Threading: plain values, const methods are thread-safe. Errors: faceover::Error.
 #pragma once

@@ -39,8 +39,9 @@ enum class Part : uint32_t {
   UpperTeeth = 4,
   LowerTeeth = 5,
   Tongue = 6,
+  MouthCavity = 7, ///< a dark closed bag behind the lips, seen when the mouth opens
 };
-/// "skin", "left_eye", "right_eye", "upper_teeth", "lower_teeth", "tongue".
+/// "skin", "left_eye", "right_eye", "upper_teeth", "lower_teeth", "tongue", "mouth_cavity".
 const char* part_name(Part part);
 /// The inverse of part_name; throws faceover::Error naming `name` if unknown.
 Part part_from_name(const std::string& name);
@@ -92,7 +93,8 @@ struct GenericHeadOptions {
 /// docs/modelling.md "The generic head"): a lathe of superelliptic cross-sections
 /// (cranium, face, jaw, neck) carrying the facial relief as displacements (brow,
 /// eye sockets with open lids, nose, cheekbones, lips with an open mouth line, chin),
-/// two ear shells, two eyeballs, upper and lower teeth arches, a tongue, all 84 FDPs
+/// two ear shells, two eyeballs, upper and lower teeth arches, a tongue, a mouth
+/// cavity, all 84 FDPs
 /// and a neutral skin texture painted in 3-D and baked into the unwrap.
 Head generate_generic_head(const GenericHeadOptions& options = {});
 
