@@ -163,6 +163,7 @@ struct SkinBuild {
   int mouth_left_corner_col = -1, mouth_right_corner_col = -1;
   uint32_t pole = 0;             // the crown vertex of the front column (FDP 11.4)
   std::vector<uint32_t> poles;   // the crown, one per column
+  std::vector<float> row_z_shift; // per row: how far the dome's ring centre is behind the axis
   struct Ear {
     std::vector<uint32_t> rim;  // rim ring vertices, by angle (0 = front, pi/2 = top)
     int segments = 0;
@@ -203,6 +204,7 @@ SkinBuild build_skin(int cols) {
   const float ezc = eye_centre_z();
   const int rows = static_cast<int>(ys.size());
   b.grid.assign(rows, std::vector<uint32_t>(cols + 1));
+  b.row_z_shift.assign(rows, 0.0f);
   for (int r = 0; r < rows; ++r) {
     Section s = section_at(std::min(ys[r], kYDome));
     float sx = 1, szf = 1, szb = 1, zshift = 0;
@@ -213,6 +215,7 @@ SkinBuild build_skin(int cols) {
       szf = std::pow(std::cos(t), 0.75f);
       szb = std::pow(std::cos(t), 0.62f);
       zshift = -0.012f * std::sin(t);  // the crown is behind the forehead
+      b.row_z_shift[r] = zshift;
     }
     for (int j = 0; j <= cols; ++j) {
       const int jj = j == cols ? 0 : j;
@@ -658,7 +661,12 @@ Head generate_generic_head(const GenericHeadOptions& options) {
     for (int j = 0; j <= sb.cols; ++j) {
       const uint32_t v = sb.grid[r][j];
       if (v == kGone) continue;
-      float u = 0.5f + cylinder_angle_rad(sb.unwrap[v]) / (2 * kPi);
+      // In the dome the rings shrink round a centre that moves back with the crown;
+      // the unwrap's axis follows it so every ring still encloses its axis (else u
+      // would fold over near the crown).
+      glm::vec3 q = sb.unwrap[v];
+      q.z -= sb.row_z_shift[r];
+      float u = 0.5f + cylinder_angle_rad(q) / (2 * kPi);
       if (j == 0) u = 0.0f;
       if (j == sb.cols) u = 1.0f;
       skin.uvs[v] = head_uv(sb.unwrap[v], u);

@@ -4,6 +4,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <unistd.h>
+
 #include <opencv2/imgcodecs.hpp>
 #include <gtest/gtest.h>
 
@@ -18,7 +20,10 @@ namespace {
 const std::string kCli = std::string(FACEOVER_BINARY_DIR) + "/bin/faceover-avatar";
 
 int run(const std::string& args, std::string* out = nullptr) {
-  const auto log = std::filesystem::temp_directory_path() / "faceover_avatar_cli.log";
+  // One log per call and process: ctest runs these tests in parallel.
+  static int calls = 0;
+  const auto log = std::filesystem::temp_directory_path() /
+                   ("faceover_avatar_cli_" + std::to_string(::getpid()) + "_" + std::to_string(calls++) + ".log");
   const int rc = std::system((kCli + " " + args + " > " + log.string() + " 2>&1").c_str());
   if (out) {
     std::ifstream in(log);
@@ -26,6 +31,7 @@ int run(const std::string& args, std::string* out = nullptr) {
     ss << in.rdbuf();
     *out = ss.str();
   }
+  std::filesystem::remove(log);
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 

@@ -142,6 +142,7 @@ TEST(GenericHead, HeadIsUnwrappedCylindricallyAboutY) {
     ASSERT_GE(uv.y, 0.0f);
     ASSERT_LE(uv.y, 1.0f);
     if (uv.y >= kHeadV1 || uv.x <= 0.0f || uv.x >= 1.0f) continue;  // islands, seam
+    if (m.positions[v].y > 0.035f) continue;  // the dome, whose axis follows the crown back
     const glm::vec3 p = m.positions[v];
     if (std::hypot(p.x, p.z) < 1e-4f) continue;  // the pole
     // The lid rims are snapped onto the lid ellipse after the unwrap (so the lid
@@ -163,6 +164,30 @@ TEST(GenericHead, HeadIsUnwrappedCylindricallyAboutY) {
     hi = std::max(hi, h.texture.rgba[i]);
   }
   EXPECT_GT(hi - lo, 0.3f);
+}
+
+TEST(GenericHead, SkinUnwrapHasNoOverlappingTriangles) {
+  // Draw the skin in texture space, each triangle adding 1: any texel covered twice
+  // would get two photo samples (and fold the texture).
+  const auto& skin = testing::generic_head().part(Part::Skin).mesh;
+  render::Mesh flat;
+  for (const auto& uv : skin.uvs) flat.positions.push_back({uv.x, uv.y, 0.0f});
+  flat.indices = skin.indices;
+  flat.colours.assign(flat.positions.size(), glm::vec4(1.0f));
+  render::Renderer r(512, 512);
+  render::DrawItem it;
+  it.mesh = &flat;
+  it.shading = render::Shading::Unlit;
+  it.blend = render::Blend::Additive;
+  it.depth_test = false;
+  const render::Image cover = r.render({it}, render::Camera::plane(0, 1, 0, 1));
+  int covered = 0, twice = 0;
+  for (size_t i = 3; i < cover.rgba.size(); i += 4) {
+    covered += cover.rgba[i] > 0.5f;
+    twice += cover.rgba[i] > 1.5f;
+  }
+  EXPECT_GT(covered, 512 * 512 * 7 / 10);
+  EXPECT_EQ(twice, 0);
 }
 
 TEST(GenericHead, IsDeterministicAndRejectsBadOptions) {

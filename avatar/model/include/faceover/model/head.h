@@ -10,7 +10,9 @@
 // Texture coordinates (uv, (0,0) bottom-left of the texture image): the skin's head
 // and neck are unwrapped cylindrically about y: u = 0.5 + atan2(x, z) / 2pi (the back
 // seam at u = 0 and 1, the face at u = 0.5), v = kHeadV0 + (kHeadV1 - kHeadV0) *
-// (y - y_min) / (y_max - y_min). The ears, eyes, teeth and tongue, which would overlap
+// (y - y_min) / (y_max - y_min) (in the cranium's dome the axis follows the crown back
+// by up to 12 mm, so that every ring encloses it). The ears, eyes, teeth, tongue and
+// mouth cavity, which would overlap
 // the head in a cylindrical unwrap, have their own islands above v = kHeadV1.
 //
 // Threading: plain values. Errors: faceover::Error.
