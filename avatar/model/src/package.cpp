@@ -126,7 +126,7 @@ void write_package(const std::filesystem::path& dir, const Head& head, const Pac
   m["neck_ring"] = nlohmann::json::array();
   for (const auto& p : head.neck_ring) m["neck_ring"].push_back(vec(p));
   m["unwrap"] = {{"y_min", head.y_min}, {"y_max", head.y_max}};
-  m["puppetry"] = nullptr;
+  m["puppetry"] = info.puppetry_file ? nlohmann::json(*info.puppetry_file) : nlohmann::json(nullptr);
   write_file_atomic(dir / kManifest, m.dump(2) + "\n");
 }
 
@@ -147,7 +147,11 @@ AvatarPackage load_package(const std::filesystem::path& dir) {
   const auto& mesh = field(m, "mesh", "");
   const auto& tex = field(m, "texture", "");
   pkg.info.texture_colour_space = field(tex, "colour_space", "texture.").get<std::string>();
-  if (m.contains("puppetry") && m["puppetry"].is_string()) pkg.puppetry_file = m["puppetry"].get<std::string>();
+  if (m.contains("puppetry") && m["puppetry"].is_string()) {
+    pkg.info.puppetry_file = m["puppetry"].get<std::string>();
+    if (!std::filesystem::exists(dir / *pkg.info.puppetry_file))
+      throw Error(ms + ": puppetry names " + *pkg.info.puppetry_file + ", which is not in the package");
+  }
 
   // Mesh.
   const auto mesh_path = dir / field(mesh, "file", "mesh.").get<std::string>();

@@ -38,7 +38,7 @@ TEST(Package, WriteThenLoadRoundTripsEveryPart) {
   const AvatarPackage p = load_package(d);
   EXPECT_EQ(p.info.name, "test");
   EXPECT_EQ(p.info.texture_colour_space, "lin_rec709");
-  EXPECT_FALSE(p.puppetry_file.has_value());
+  EXPECT_FALSE(p.info.puppetry_file.has_value());
   ASSERT_EQ(p.head.parts.size(), h.parts.size());
   for (size_t k = 0; k < h.parts.size(); ++k) {
     const auto& a = h.parts[k].mesh;
@@ -62,6 +62,17 @@ TEST(Package, WriteThenLoadRoundTripsEveryPart) {
   for (int i = 0; i < 4; ++i) EXPECT_LT(glm::distance(p.head.neck_ring[i], h.neck_ring[i]), 1e-6f);
   ASSERT_EQ(p.head.texture.rgba.size(), h.texture.rgba.size());
   for (size_t i = 0; i < h.texture.rgba.size(); i += 97) EXPECT_NEAR(p.head.texture.rgba[i], h.texture.rgba[i], 2e-3f);
+  std::filesystem::remove_all(d);
+}
+
+TEST(Package, KeepsThePuppetryFileName) {
+  const auto d = fresh_dir("puppetry");
+  PackageInfo info;
+  info.puppetry_file = "puppetry.json";
+  EXPECT_NO_THROW(write_package(d, testing::generic_head(), info));
+  EXPECT_NE(load_error(d).find("puppetry.json"), std::string::npos) << "named but missing";
+  std::ofstream(d / "puppetry.json") << "{}";
+  EXPECT_EQ(load_package(d).info.puppetry_file, std::optional<std::string>("puppetry.json"));
   std::filesystem::remove_all(d);
 }
 

@@ -14,8 +14,9 @@
 //   fdps.json       {"format": "faceover-fdp-map", "version": 1, "fdps": {"3.7":
 //                    {"part": "skin", "vertex": 1234, "position": [x,y,z]}, ...}}
 //                   (7.1 and 11.5 are free points: "part": null, "vertex": -1)
-// "puppetry" is reserved for the puppetry data (another module adds the file and
-// sets the key; the loader keeps the name and does not read it).
+// "puppetry" is reserved for the puppetry data: the puppetry module writes its file
+// into the folder and passes its name as PackageInfo::puppetry_file; the loader keeps
+// the name (checking the file exists) and does not read it.
 // Every file is written atomically, the manifest last, so a folder with a manifest
 // is complete.
 //
@@ -34,13 +35,13 @@ namespace faceover::model {
 struct PackageInfo {
   std::string name = "avatar";
   std::string texture_colour_space = "lin_rec709";  ///< the working space the texture is in
+  std::optional<std::string> puppetry_file;         ///< relative to the package folder
 };
 
 struct AvatarPackage {
   std::filesystem::path dir;
   PackageInfo info;
   Head head;
-  std::optional<std::string> puppetry_file;  ///< relative to dir, when present
 };
 
 /// Writes `head` as a package into `dir` (created if needed; existing package
