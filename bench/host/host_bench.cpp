@@ -1,6 +1,6 @@
 // Host-side cost of one 1920x1080 frame, piece by piece and whole (everything vshost
 // does per tick except the plugin's own process()). Run:
-//   build/bin/bench_host --benchmark_min_time=2
+//   build/bin/bench_host --benchmark_min_time=1
 // and compare each row with the 40 ms budget of a 25 fps tick (docs/performance/host.md).
 #include <benchmark/benchmark.h>
 #include <unistd.h>
@@ -114,6 +114,7 @@ void BM_WriteExrTwoParts(benchmark::State& state) {
 }
 BENCHMARK(BM_WriteExrTwoParts)
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()  // count OpenEXR's worker threads too
     ->ArgsProduct({{static_cast<int>(ExrCompression::none), static_cast<int>(ExrCompression::zips),
                     static_cast<int>(ExrCompression::zip), static_cast<int>(ExrCompression::piz)},
                    {0, 2}});
@@ -153,7 +154,7 @@ void BM_HostTick(benchmark::State& state) {
   }
   fs::remove_all(d);
 }
-BENCHMARK(BM_HostTick)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HostTick)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 }  // namespace
 
