@@ -10,7 +10,7 @@ namespace {
 std::string tc_text(const VspTick& t) { return Timecode::from_vsp(t.timecode).to_string(); }
 }  // namespace
 
-TEST(Clock, TicksCountUpFromTheStartTimecode) {
+TEST(HostClock, TicksCountUpFromTheStartTimecode) {
   Clock clock(Timecode::parse("10:00:00:23", FrameRate::parse("25")), false);
   const VspTick a = clock.next();
   const VspTick b = clock.next();
@@ -26,7 +26,7 @@ TEST(Clock, TicksCountUpFromTheStartTimecode) {
   EXPECT_LE(b.host_time_ns, c.host_time_ns);
 }
 
-TEST(Clock, DropFrameSkipsLabelsAtTheMinute) {
+TEST(HostClock, DropFrameSkipsLabelsAtTheMinute) {
   Clock clock(Timecode::parse("00:00:59;28", FrameRate::parse("29.97df")), false);
   const char* expected[] = {"00:00:59;28", "00:00:59;29", "00:01:00;02", "00:01:00;03"};
   for (const char* e : expected) {
@@ -42,13 +42,13 @@ TEST(Clock, DropFrameSkipsLabelsAtTheMinute) {
   EXPECT_EQ(tc_text(tenth.next()), "00:10:00;00");
 }
 
-TEST(Clock, WrapsAtMidnight) {
+TEST(HostClock, WrapsAtMidnight) {
   Clock clock(Timecode::parse("23:59:59:24", FrameRate::parse("25")), false);
   clock.next();
   EXPECT_EQ(tc_text(clock.next()), "00:00:00:00");
 }
 
-TEST(Clock, OffsetsAreExactRationals) {
+TEST(HostClock, OffsetsAreExactRationals) {
   Clock ntsc(Timecode::parse("00:00:00;00", FrameRate::parse("29.97df")), false);
   EXPECT_EQ(ntsc.offset_ns(30000), 1001ull * 1'000'000'000ull);  // 30000 frames = 1001 s exactly
   EXPECT_EQ(ntsc.offset_ns(1), 33'366'666u);                      // 1001/30000 s, truncated
@@ -56,7 +56,7 @@ TEST(Clock, OffsetsAreExactRationals) {
   EXPECT_EQ(pal.offset_ns(25 * 3600), 3600ull * 1'000'000'000ull);
 }
 
-TEST(Clock, RealtimeNeverIssuesATickEarly) {
+TEST(HostClock, RealtimeNeverIssuesATickEarly) {
   Clock clock(Timecode::parse("00:00:00:00", FrameRate::parse("60")), true);
   const VspTick first = clock.next();
   const VspTick t1 = clock.next();

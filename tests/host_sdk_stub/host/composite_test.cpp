@@ -9,7 +9,7 @@
 using faceover::host::composite_over;
 using faceover::host::ImageRGBA;
 
-TEST(Composite, PremultipliedOverInLinearLight) {
+TEST(HostComposite, PremultipliedOverInLinearLight) {
   ImageRGBA layer(3, 1);
   float* l0 = layer.at(0, 0);  // transparent
   float* l1 = layer.at(1, 0);  // half coverage, premultiplied
@@ -32,7 +32,7 @@ TEST(Composite, PremultipliedOverInLinearLight) {
   EXPECT_FLOAT_EQ(out.at(2, 0)[2], 0.1f);
 }
 
-TEST(Composite, KeepsSceneLinearValuesAboveOne) {
+TEST(HostComposite, KeepsSceneLinearValuesAboveOne) {
   ImageRGBA layer(1, 1, 4.0f, 2.0f, 0.0f, 0.5f);  // an emissive highlight
   const ImageRGBA plate(1, 1, 1.0f, 1.0f, 1.0f, 0.5f);
   ImageRGBA out;
@@ -41,12 +41,12 @@ TEST(Composite, KeepsSceneLinearValuesAboveOne) {
   EXPECT_FLOAT_EQ(out.at(0, 0)[3], 0.75f);
 }
 
-TEST(Composite, SizeMismatchIsAnError) {
+TEST(HostComposite, SizeMismatchIsAnError) {
   ImageRGBA out;
   EXPECT_THROW(composite_over(ImageRGBA(2, 2), ImageRGBA(2, 3), out), faceover::Error);
 }
 
-TEST(Composite, LayerRuleViolationsAreFoundAndLocated) {
+TEST(HostComposite, LayerRuleViolationsAreFoundAndLocated) {
   ImageRGBA ok(4, 2);
   ok.at(1, 1)[0] = 0.5f;
   ok.at(1, 1)[3] = 0.5f;

@@ -72,7 +72,7 @@ std::vector<float> read_part(Imf::MultiPartInputFile& file, int part_index, int&
 
 }  // namespace
 
-TEST(ExrOutput, TwoHalfRgbaPartsWithPixelsReadBack) {
+TEST(HostExrOutput, TwoHalfRgbaPartsWithPixelsReadBack) {
   const fs::path path = temp_dir() / "two_parts.exr";
   ImageRGBA comp(4, 2, 0.18f, 0.5f, 2.0f, 1.0f);
   ImageRGBA layer(4, 2, 0.25f, 0.125f, 0.0625f, 0.5f);
@@ -100,7 +100,7 @@ TEST(ExrOutput, TwoHalfRgbaPartsWithPixelsReadBack) {
   fs::remove(path);
 }
 
-TEST(ExrOutput, StandardAttributesTimecodeRateChromaticities) {
+TEST(HostExrOutput, StandardAttributesTimecodeRateChromaticities) {
   const fs::path path = temp_dir() / "attrs.exr";
   ImageRGBA im(2, 2);
   write_frame_exr(path, im, im, record_at("10:00:59;29", "29.97df"), chromaticities_for("lin_rec709"));
@@ -130,7 +130,7 @@ TEST(ExrOutput, StandardAttributesTimecodeRateChromaticities) {
   fs::remove(path);
 }
 
-TEST(ExrOutput, HighRateTimecodeUsesFramePairAndFieldBit) {
+TEST(HostExrOutput, HighRateTimecodeUsesFramePairAndFieldBit) {
   const fs::path path = temp_dir() / "5994.exr";
   ImageRGBA im(2, 2);
   write_frame_exr(path, im, im, record_at("00:00:59;59", "59.94df"), chromaticities_for("lin_rec709"));
@@ -144,7 +144,7 @@ TEST(ExrOutput, HighRateTimecodeUsesFramePairAndFieldBit) {
   fs::remove(path);
 }
 
-TEST(ExrOutput, FaceMetadataAsCustomAttributes) {
+TEST(HostExrOutput, FaceMetadataAsCustomAttributes) {
   const fs::path path = temp_dir() / "face.exr";
   ImageRGBA im(2, 2);
   write_frame_exr(path, im, im, record_at("01:02:03:04", "25"), std::nullopt);
@@ -175,7 +175,7 @@ TEST(ExrOutput, FaceMetadataAsCustomAttributes) {
   fs::remove(path);
 }
 
-TEST(ExrOutput, WrittenAtomicallyWithNothingLeftBehind) {
+TEST(HostExrOutput, WrittenAtomicallyWithNothingLeftBehind) {
   const fs::path d = temp_dir() / "atomic";
   fs::remove_all(d);
   fs::create_directories(d);
@@ -191,7 +191,7 @@ TEST(ExrOutput, WrittenAtomicallyWithNothingLeftBehind) {
   fs::remove_all(d);
 }
 
-TEST(ExrOutput, CompressionIsSelectable) {
+TEST(HostExrOutput, CompressionIsSelectable) {
   const fs::path path = temp_dir() / "piz.exr";
   ImageRGBA im(8, 8, 0.5f, 0.25f, 0.125f, 1.0f);
   write_frame_exr(path, im, im, record_at("00:00:00:00", "25"), std::nullopt, parse_exr_compression("piz"));
@@ -205,7 +205,7 @@ TEST(ExrOutput, CompressionIsSelectable) {
   fs::remove(path);
 }
 
-TEST(ExrOutput, ChromaticitiesOfKnownWorkingSpaces) {
+TEST(HostExrOutput, ChromaticitiesOfKnownWorkingSpaces) {
   const auto ap1 = chromaticities_for("ACEScg");
   ASSERT_TRUE(ap1.has_value());
   // ACES AP1 (S-2014-004) with the ACES white.

@@ -4,7 +4,7 @@
 
 using faceover::host::ImageRGBA;
 
-TEST(Image, LayerAndImageViewsDescribeTheBuffer) {
+TEST(HostImage, LayerAndImageViewsDescribeTheBuffer) {
   ImageRGBA im(6, 3, 0.1f, 0.2f, 0.3f, 0.4f);
   const std::string cs = "lin_rec709";
   const VspLayer l = im.as_layer(cs);

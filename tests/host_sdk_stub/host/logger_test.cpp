@@ -19,7 +19,7 @@ struct Capture {
 };
 }  // namespace
 
-TEST(Logger, FormatsLevelSourceAndMessage) {
+TEST(HostLogger, FormatsLevelSourceAndMessage) {
   Capture c;
   Logger log = c.make(LogLevel::debug);
   log.warning("plate is small");
@@ -27,7 +27,7 @@ TEST(Logger, FormatsLevelSourceAndMessage) {
   EXPECT_EQ(c.lines[0], "vshost: warning: [host] plate is small");
 }
 
-TEST(Logger, ThresholdDropsButStillCounts) {
+TEST(HostLogger, ThresholdDropsButStillCounts) {
   Capture c;
   Logger log = c.make(LogLevel::warning);
   log.info("hidden");
@@ -40,7 +40,7 @@ TEST(Logger, ThresholdDropsButStillCounts) {
   EXPECT_EQ(log.count(LogLevel::error), 1u);
 }
 
-TEST(Logger, PluginCallbackTagsTheSourceAndSurvivesBadInput) {
+TEST(HostLogger, PluginCallbackTagsTheSourceAndSurvivesBadInput) {
   Capture c;
   Logger log = c.make(LogLevel::debug);
   LogContext ctx{&log, "tv.example.plugin"};
@@ -56,7 +56,7 @@ TEST(Logger, PluginCallbackTagsTheSourceAndSurvivesBadInput) {
   EXPECT_NE(c.lines[2].find("(null message)"), std::string::npos);
 }
 
-TEST(Logger, ConcurrentCallersNeverInterleave) {
+TEST(HostLogger, ConcurrentCallersNeverInterleave) {
   Capture c;
   Logger log = c.make(LogLevel::debug);
   std::vector<std::thread> threads;

@@ -18,7 +18,7 @@ std::string error_of(const std::vector<std::string>& args) {
 }
 }  // namespace
 
-TEST(Options, Defaults) {
+TEST(HostOptions, Defaults) {
   const HostOptions o = parse_host_options({"--plugin", "p.so"});
   EXPECT_EQ(o.plugin_path, "p.so");
   EXPECT_EQ(o.rate, FrameRate::parse("25"));
@@ -30,7 +30,7 @@ TEST(Options, Defaults) {
   EXPECT_EQ(o.log_level, LogLevel::info);
 }
 
-TEST(Options, EveryFlag) {
+TEST(HostOptions, EveryFlag) {
   const HostOptions o = parse_host_options(
       {"--plugin", "p.so", "--param", "a=1", "--param", "b=x", "--fps", "29.97df", "--timecode", "01:00:00;00",
        "--frames", "7", "--realtime", "--plate", "bg.png", "--plate-colourspace", "rec709_camera", "--width", "640",
@@ -57,7 +57,7 @@ TEST(Options, EveryFlag) {
   EXPECT_EQ(parse_host_options({"--plugin", "p", "--fps", "59.94df"}).frames, 60u);
 }
 
-TEST(Options, UsageErrorsNameTheFlag) {
+TEST(HostOptions, UsageErrorsNameTheFlag) {
   EXPECT_NE(error_of({"--plugin", "p", "--bogus"}).find("unknown option '--bogus'"), std::string::npos);
   EXPECT_NE(error_of({"--fps", "25"}).find("--plugin PATH is required"), std::string::npos);
   EXPECT_NE(error_of({"--plugin"}).find("--plugin: missing value"), std::string::npos);
@@ -74,7 +74,7 @@ TEST(Options, UsageErrorsNameTheFlag) {
   EXPECT_NE(error_of({"--plugin", "p", "--timecode", "25:00:00:00"}).find("--timecode"), std::string::npos);
 }
 
-TEST(Options, HelpNeedsNoPlugin) {
+TEST(HostOptions, HelpNeedsNoPlugin) {
   EXPECT_TRUE(parse_host_options({"--help"}).help);
   EXPECT_NE(vshost_usage().find("--list-params"), std::string::npos);
 }

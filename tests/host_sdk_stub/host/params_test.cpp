@@ -34,7 +34,7 @@ std::string error_of(const std::string& assignment) {
 
 }  // namespace
 
-TEST(Params, ParsesEveryType) {
+TEST(HostParams, ParsesEveryType) {
   const auto t = table();
   const auto b = parse_param_assignment(t, "enabled=off");
   EXPECT_EQ(b.to_vsp().type, VSP_PARAM_BOOL);
@@ -50,13 +50,13 @@ TEST(Params, ParsesEveryType) {
   EXPECT_EQ(s.spec->index, 3u);
 }
 
-TEST(Params, UnknownNameListsValidNames) {
+TEST(HostParams, UnknownNameListsValidNames) {
   const std::string msg = error_of("gian=1");
   EXPECT_NE(msg.find("unknown parameter 'gian'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("valid names: enabled, count, gain, device"), std::string::npos) << msg;
 }
 
-TEST(Params, OutOfRangeNamesFieldAndRange) {
+TEST(HostParams, OutOfRangeNamesFieldAndRange) {
   std::string msg = error_of("count=11");
   EXPECT_NE(msg.find("parameter 'count' (int, [1, 10])"), std::string::npos) << msg;
   EXPECT_NE(msg.find("11 is outside the range [1, 10]"), std::string::npos) << msg;
@@ -65,7 +65,7 @@ TEST(Params, OutOfRangeNamesFieldAndRange) {
   EXPECT_NE(msg.find("outside the range"), std::string::npos) << msg;
 }
 
-TEST(Params, WrongTypeIsRefused) {
+TEST(HostParams, WrongTypeIsRefused) {
   EXPECT_NE(error_of("count=2.5").find("'2.5' is not an integer"), std::string::npos);
   EXPECT_NE(error_of("count=").find("is not an integer"), std::string::npos);
   EXPECT_NE(error_of("gain=abc").find("'abc' is not a finite number"), std::string::npos);
@@ -75,7 +75,7 @@ TEST(Params, WrongTypeIsRefused) {
   EXPECT_NE(error_of("=3").find("expected name=value"), std::string::npos);
 }
 
-TEST(Params, TableListsNameTypeRangeDefaultAndHelp) {
+TEST(HostParams, TableListsNameTypeRangeDefaultAndHelp) {
   const std::string t = format_param_table(table());
   EXPECT_EQ(t.rfind("NAME", 0), 0u) << t;
   EXPECT_NE(t.find("count"), std::string::npos);

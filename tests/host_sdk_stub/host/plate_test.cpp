@@ -48,7 +48,7 @@ std::string error_of(const PlateSpec& spec) {
 
 }  // namespace
 
-TEST(Plate, GeneratedGradientIsNeutralAndOpaque) {
+TEST(HostPlate, GeneratedGradientIsNeutralAndOpaque) {
   auto plate = open_plate({}, config(), "lin_rec709");
   EXPECT_EQ(plate->kind(), PlateKind::generated);
   EXPECT_EQ(plate->native_width_px(), 1280);
@@ -66,7 +66,7 @@ TEST(Plate, GeneratedGradientIsNeutralAndOpaque) {
   EXPECT_LT(f.at(0, 0)[0], f.at(0, 27)[0]);  // the wall brightens towards the floor line
 }
 
-TEST(Plate, PngStillIsDecodedFromSrgbIntoTheWorkingSpace) {
+TEST(HostPlate, PngStillIsDecodedFromSrgbIntoTheWorkingSpace) {
   const fs::path d = temp_dir("png");
   cv::Mat img(2, 4, CV_8UC3, cv::Scalar(128, 128, 128));
   img.at<cv::Vec3b>(0, 0) = cv::Vec3b(0, 0, 255);  // BGR: pure red
@@ -83,7 +83,7 @@ TEST(Plate, PngStillIsDecodedFromSrgbIntoTheWorkingSpace) {
   fs::remove_all(d);
 }
 
-TEST(Plate, SixteenBitPngKeepsItsPrecision) {
+TEST(HostPlate, SixteenBitPngKeepsItsPrecision) {
   const fs::path d = temp_dir("png16");
   cv::Mat img(2, 2, CV_16UC3, cv::Scalar(1000, 1000, 1000));
   ASSERT_TRUE(cv::imwrite((d / "p.png").string(), img));
@@ -92,7 +92,7 @@ TEST(Plate, SixteenBitPngKeepsItsPrecision) {
   fs::remove_all(d);
 }
 
-TEST(Plate, ExrStillIsReadAsSceneLinear) {
+TEST(HostPlate, ExrStillIsReadAsSceneLinear) {
   const fs::path d = temp_dir("exr");
   {
     Imf::Array2D<Imf::Rgba> px(2, 3);
@@ -113,7 +113,7 @@ TEST(Plate, ExrStillIsReadAsSceneLinear) {
   fs::remove_all(d);
 }
 
-TEST(Plate, ImageSequenceAdvancesAndLoops) {
+TEST(HostPlate, ImageSequenceAdvancesAndLoops) {
   const fs::path d = temp_dir("seq");
   for (int i = 1; i <= 3; ++i) {
     char name[32];
@@ -127,7 +127,7 @@ TEST(Plate, ImageSequenceAdvancesAndLoops) {
   fs::remove_all(d);
 }
 
-TEST(Plate, VideoAdvancesAndLoops) {
+TEST(HostPlate, VideoAdvancesAndLoops) {
   const fs::path d = temp_dir("video");
   const std::string path = (d / "v.avi").string();
   {
@@ -143,7 +143,7 @@ TEST(Plate, VideoAdvancesAndLoops) {
   fs::remove_all(d);
 }
 
-TEST(Plate, IsResizedToTheOutputSize) {
+TEST(HostPlate, IsResizedToTheOutputSize) {
   const fs::path d = temp_dir("resize");
   ASSERT_TRUE(cv::imwrite((d / "p.png").string(), cv::Mat(2, 4, CV_8UC3, cv::Scalar::all(200))));
   auto plate = open_plate({(d / "p.png").string(), std::string("lin_rec709")}, config(), "lin_rec709");
@@ -154,7 +154,7 @@ TEST(Plate, IsResizedToTheOutputSize) {
   fs::remove_all(d);
 }
 
-TEST(Plate, BadInputsAreNamed) {
+TEST(HostPlate, BadInputsAreNamed) {
   const fs::path d = temp_dir("bad");
   std::ofstream(d / "junk.png") << "definitely not a PNG";
   std::string msg = error_of({(d / "junk.png").string(), std::nullopt});
@@ -174,7 +174,7 @@ TEST(Plate, BadInputsAreNamed) {
   fs::remove_all(d);
 }
 
-TEST(Plate, UnknownColourSpaceListsTheValidOnes) {
+TEST(HostPlate, UnknownColourSpaceListsTheValidOnes) {
   const std::string msg = error_of({std::nullopt, std::string("srgb_txture")});
   EXPECT_NE(msg.find("srgb_txture"), std::string::npos) << msg;
   EXPECT_NE(msg.find("srgb_texture"), std::string::npos) << msg;

@@ -40,7 +40,7 @@ std::string load_error(const std::string& path, const LoadOptions& opt = {}) {
 
 }  // namespace
 
-TEST(PluginLoader, LoadsThePatternPluginAndReadsItsTable) {
+TEST(HostPluginLoader, LoadsThePatternPluginAndReadsItsTable) {
   Fixture f;
   const auto plugin = Plugin::load(VSP_TEST_PATTERN, f.host, f.logger);
   EXPECT_EQ(plugin->id(), "tv.faceover.test.pattern");
@@ -60,13 +60,13 @@ TEST(PluginLoader, LoadsThePatternPluginAndReadsItsTable) {
                        "working space 'lin_rec709'"));
 }
 
-TEST(PluginLoader, MissingFileIsNamed) {
+TEST(HostPluginLoader, MissingFileIsNamed) {
   const std::string msg = load_error("/nonexistent/dir/plugin.so");
   EXPECT_NE(msg.find("/nonexistent/dir/plugin.so"), std::string::npos) << msg;
   EXPECT_NE(msg.find("no such file"), std::string::npos) << msg;
 }
 
-TEST(PluginLoader, TextFileIsNotASharedObject) {
+TEST(HostPluginLoader, TextFileIsNotASharedObject) {
   const auto path = std::filesystem::temp_directory_path() / "vshost_not_elf.so";
   std::ofstream(path) << "this is not an ELF file\n";
   const std::string msg = load_error(path.string());
@@ -75,19 +75,19 @@ TEST(PluginLoader, TextFileIsNotASharedObject) {
   EXPECT_NE(msg.find("vshost_not_elf.so"), std::string::npos) << msg;
 }
 
-TEST(PluginLoader, SharedObjectWithoutEntrySymbolIsRefused) {
+TEST(HostPluginLoader, SharedObjectWithoutEntrySymbolIsRefused) {
   const std::string msg = load_error(VSP_TEST_NOTAPLUGIN);
   EXPECT_NE(msg.find("no entry symbol 'vsp_plugin_get_api'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("vsp_test_notaplugin.so"), std::string::npos) << msg;
 }
 
-TEST(PluginLoader, HostRefusesPluginOfAnotherMajor) {
+TEST(HostPluginLoader, HostRefusesPluginOfAnotherMajor) {
   const std::string msg = load_error(VSP_TEST_BADMAJOR);
   EXPECT_NE(msg.find("built for VSP ABI 2.0"), std::string::npos) << msg;
   EXPECT_NE(msg.find("this host implements 1.0"), std::string::npos) << msg;
 }
 
-TEST(PluginLoader, PluginRefusesHostOfAnotherMajor) {
+TEST(HostPluginLoader, PluginRefusesHostOfAnotherMajor) {
   Fixture f;
   LoadOptions opt;
   opt.host_abi_version = (2u << 16) | 1u;
@@ -103,14 +103,14 @@ TEST(PluginLoader, PluginRefusesHostOfAnotherMajor) {
   EXPECT_TRUE(f.logged("host ABI 2.1 refused; this plugin implements 1.0"));
 }
 
-TEST(PluginLoader, PluginOfSameMajorNewerMinorIsAccepted) {
+TEST(HostPluginLoader, PluginOfSameMajorNewerMinorIsAccepted) {
   Fixture f;
   LoadOptions opt;
   opt.host_abi_version = (1u << 16) | 7u;  // a newer-minor host: same major, accepted
   EXPECT_NO_THROW(Plugin::load(VSP_TEST_PATTERN, f.host, f.logger, opt));
 }
 
-TEST(PluginLoader, OnlyTheEntrySymbolIsExported) {
+TEST(HostPluginLoader, OnlyTheEntrySymbolIsExported) {
   for (const char* path : {VSP_TEST_PATTERN, VSP_TEST_FAILING, VSP_TEST_THROWING, VSP_TEST_BADMAJOR}) {
     const std::string cmd = std::string("nm -D --defined-only '") + path + "' 2>&1";
     FILE* p = popen(cmd.c_str(), "r");
@@ -127,7 +127,7 @@ TEST(PluginLoader, OnlyTheEntrySymbolIsExported) {
   }
 }
 
-TEST(PluginLoader, InstanceProcessWritesIntoHostMemory) {
+TEST(HostPluginLoader, InstanceProcessWritesIntoHostMemory) {
   Fixture f;
   const auto plugin = Plugin::load(VSP_TEST_PATTERN, f.host, f.logger);
   VspInstanceDesc desc{sizeof(VspInstanceDesc), 8, 4, 25, 1, 0};
@@ -154,7 +154,7 @@ TEST(PluginLoader, InstanceProcessWritesIntoHostMemory) {
   EXPECT_EQ(face.source_timestamp_ns, 122456u);
 }
 
-TEST(PluginLoader, SetParamFailureNamesTheParameter) {
+TEST(HostPluginLoader, SetParamFailureNamesTheParameter) {
   Fixture f;
   const auto plugin = Plugin::load(VSP_TEST_PATTERN, f.host, f.logger);
   Instance inst(*plugin, VspInstanceDesc{sizeof(VspInstanceDesc), 8, 4, 25, 1, 0});
@@ -167,13 +167,13 @@ TEST(PluginLoader, SetParamFailureNamesTheParameter) {
   }
 }
 
-TEST(PluginLoader, CreateFailureIsAnError) {
+TEST(HostPluginLoader, CreateFailureIsAnError) {
   Fixture f;
   const auto plugin = Plugin::load(VSP_TEST_PATTERN, f.host, f.logger);
   EXPECT_THROW(Instance(*plugin, VspInstanceDesc{sizeof(VspInstanceDesc), 0, 0, 25, 1, 0}), Error);
 }
 
-TEST(PluginLoader, ThrowingPluginReturnsInternalAndLogs) {
+TEST(HostPluginLoader, ThrowingPluginReturnsInternalAndLogs) {
   Fixture f;
   const auto plugin = Plugin::load(VSP_TEST_THROWING, f.host, f.logger);
   Instance inst(*plugin, VspInstanceDesc{sizeof(VspInstanceDesc), 4, 4, 25, 1, 0});
@@ -191,7 +191,7 @@ TEST(PluginLoader, ThrowingPluginReturnsInternalAndLogs) {
   EXPECT_EQ(inst.process(tick, nullptr, l, face), VSP_OK);
 }
 
-TEST(PluginLoader, TableTooSmallForVersionOneIsRefusedFromStructSize) {
+TEST(HostPluginLoader, TableTooSmallForVersionOneIsRefusedFromStructSize) {
   const std::string msg = load_error(VSP_TEST_TRUNCATED);
   EXPECT_NE(msg.find("API table struct_size 88 is smaller than VspPluginApi 1.0 (96 bytes)"), std::string::npos) << msg;
 }

@@ -32,7 +32,7 @@ std::string colour_error(const std::vector<std::string>& extra) {
 
 }  // namespace
 
-TEST(Session, ColourChoiceDefaultsComeFromTheConfig) {
+TEST(HostSession, ColourChoiceDefaultsComeFromTheConfig) {
   const ColourChoice c = resolve_colour_choice(parse_host_options({"--plugin", "p.so"}), config());
   EXPECT_EQ(c.working_space, "lin_rec709");
   EXPECT_EQ(c.display, config().default_display());
@@ -42,7 +42,7 @@ TEST(Session, ColourChoiceDefaultsComeFromTheConfig) {
   EXPECT_EQ(hd.view, "Rec.1886");
 }
 
-TEST(Session, UnknownColourNamesListTheValidOnes) {
+TEST(HostSession, UnknownColourNamesListTheValidOnes) {
   std::string msg = colour_error({"--display", "sRGB Monitr"});
   EXPECT_NE(msg.find("sRGB Monitr"), std::string::npos) << msg;
   EXPECT_NE(msg.find("HD-SDI Rec.709"), std::string::npos) << msg;
@@ -54,7 +54,7 @@ TEST(Session, UnknownColourNamesListTheValidOnes) {
   EXPECT_NE(msg.find("srgb_texture"), std::string::npos) << msg;
 }
 
-TEST(Session, FailingTicksAreCompositedWithoutALayerAndTheRunGoesOn) {
+TEST(HostSession, FailingTicksAreCompositedWithoutALayerAndTheRunGoesOn) {
   std::vector<std::string> lines;
   Logger logger(LogLevel::debug, [&](LogLevel, const std::string& l) { lines.push_back(l); });
   HostIdentity id{"test", config().source(), "lin_rec709"};
@@ -71,7 +71,7 @@ TEST(Session, FailingTicksAreCompositedWithoutALayerAndTheRunGoesOn) {
   EXPECT_EQ(warned, 2);
 }
 
-TEST(Session, UnwritableOutputIsNamed) {
+TEST(HostSession, UnwritableOutputIsNamed) {
   const fs::path file = fs::temp_directory_path() / ("vshost_session_file_" + std::to_string(::getpid()));
   std::ofstream(file) << "x";
   Logger logger(LogLevel::error, [](LogLevel, const std::string&) {});

@@ -43,7 +43,7 @@ std::vector<std::string> lines_of(const fs::path& p) {
 
 }  // namespace
 
-TEST(Sidecar, RecordHasTheDocumentedFields) {
+TEST(HostSidecar, RecordHasTheDocumentedFields) {
   const auto j = nlohmann::json::parse(face_record_json(record(3, "00:01:00;02"), 999));
   EXPECT_EQ(j["tick"], 3);
   EXPECT_EQ(j["timecode"], "00:01:00;02");
@@ -62,7 +62,7 @@ TEST(Sidecar, RecordHasTheDocumentedFields) {
   EXPECT_EQ(j["fapu"].size(), 5u);
 }
 
-TEST(Sidecar, NonFiniteValuesStillMakeValidJson) {
+TEST(HostSidecar, NonFiniteValuesStillMakeValidJson) {
   FrameRecord r = record(0, "00:00:00;00");
   r.face.confidence = std::nanf("");
   const std::string line = face_record_json(r, 0);
@@ -71,7 +71,7 @@ TEST(Sidecar, NonFiniteValuesStillMakeValidJson) {
   EXPECT_TRUE(j["confidence"].is_null());
 }
 
-TEST(Sidecar, AppendsOneWholeLinePerRecordAndTruncatesOnReopen) {
+TEST(HostSidecar, AppendsOneWholeLinePerRecordAndTruncatesOnReopen) {
   const fs::path p = fs::temp_directory_path() / ("vshost_sidecar_test_" + std::to_string(::getpid()) + ".jsonl");
   {
     FaceSidecar s(p);
@@ -93,7 +93,7 @@ TEST(Sidecar, AppendsOneWholeLinePerRecordAndTruncatesOnReopen) {
   fs::remove(p);
 }
 
-TEST(Sidecar, UncreatableFileIsNamed) {
+TEST(HostSidecar, UncreatableFileIsNamed) {
   try {
     FaceSidecar s("/nonexistent/dir/faces.jsonl");
     FAIL();
