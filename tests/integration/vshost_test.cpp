@@ -562,6 +562,31 @@ TEST(Vshost, PreviewVideoIsDisplayReferredThroughOcio) {
   EXPECT_NE(bad.err.find("--preview '" + s.path("p.gif") + "'"), std::string::npos) << bad.err;
 }
 
+TEST(Vshost, PngFramesAreDisplayReferredThroughTheChosenView) {
+  Scratch s("png");
+  const std::string plate = write_plate(s, 64, 32, cv::Scalar::all(128));
+  Result r = vshost({"--plugin", kPattern, "--plate", plate, "--frames", "2", "--png", s.path("png")});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  cv::Mat f = cv::imread(s.path("png/frame_000001.png"), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(f.type(), CV_8UC3);
+  ASSERT_EQ(f.cols, 64);
+  // sRGB Monitor / sRGB re-encodes the linear composite; PNG is lossless, so only
+  // rounding separates it from the formula.
+  EXPECT_NEAR(f.at<cv::Vec3b>(4, 4)[1], 128, 1);
+  const double p = srgb_to_linear(128 / 255.0);
+  const cv::Vec3b tr = f.at<cv::Vec3b>(4, 40);  // BGR
+  EXPECT_NEAR(tr[2], 255 * linear_to_srgb(0.25 + p * 0.5), 1);
+  EXPECT_NEAR(tr[0], 255 * linear_to_srgb(0.0625 + p * 0.5), 1);
+  EXPECT_NEAR(f.at<cv::Vec3b>(20, 4)[2], 255 * linear_to_srgb(0.8), 1);
+  // The HD-SDI Rec.709 display's Rec.1886 view is a pure 2.4 power (Lw = 1, Lb = 0).
+  r = vshost({"--plugin", kPattern, "--plate", plate, "--frames", "1", "--png", s.path("sdi"), "--display",
+              "HD-SDI Rec.709", "--view", "Rec.1886"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  f = cv::imread(s.path("sdi/frame_000000.png"), cv::IMREAD_UNCHANGED);
+  EXPECT_NEAR(f.at<cv::Vec3b>(20, 4)[2], 255 * std::pow(0.8, 1 / 2.4), 1);
+  EXPECT_NEAR(f.at<cv::Vec3b>(4, 4)[1], 255 * std::pow(p, 1 / 2.4), 1);
+}
+
 TEST(Vshost, OcioEnvironmentAndFlagSelectTheConfig) {
   Scratch s("ocio");
   std::ofstream(s.path("studio.ocio")) << faceover::colour::ColourConfig::default_config_text();

@@ -61,6 +61,7 @@ output
   --out DIR                 write DIR/frame_%06d.exr and DIR/faces.jsonl
   --exr-compression C       none, rle, zips, zip (default) or piz (all lossless)
   --preview FILE            write an 8-bit display-referred preview video (.mp4, .avi)
+  --png DIR                 write DIR/frame_%06d.png, 8-bit through the display/view
   --log-level LEVEL         error, warning, info (default) or debug
   --help, --version
 
@@ -126,6 +127,8 @@ HostOptions parse_host_options(const std::vector<std::string>& args) {
       } catch (const Error& e) {
         throw Error("--exr-compression: " + std::string(e.what()));
       }
+    } else if (flag == "--png") {
+      o.png_dir = value();
     } else if (flag == "--preview") {
       o.preview_path = value();
     } else if (flag == "--log-level") {

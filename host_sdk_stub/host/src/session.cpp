@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 #include <thread>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -12,6 +13,7 @@
 #include "faceover/host/image.h"
 #include "faceover/host/plate.h"
 #include "faceover/host/sidecar.h"
+#include "faceover/support/atomic_file.h"
 #include "faceover/support/error.h"
 
 namespace faceover::host {
@@ -99,8 +101,19 @@ RunSummary run_session(const HostOptions& options, const colour::ColourConfig& c
 
   cv::VideoWriter preview;
   std::optional<colour::Processor> to_display;
-  if (options.preview_path) {
+  if (options.preview_path || options.png_dir) {
     to_display = config.display_view(colour.working_space, colour.display, colour.view);
+  }
+  std::filesystem::path png_dir;
+  if (options.png_dir) {
+    png_dir = *options.png_dir;
+    std::error_code ec;
+    std::filesystem::create_directories(png_dir, ec);
+    if (ec || !std::filesystem::is_directory(png_dir)) {
+      throw Error("--png '" + png_dir.string() + "': cannot create the directory" + (ec ? ": " + ec.message() : ""));
+    }
+  }
+  if (options.preview_path) {
     if (!preview.open(*options.preview_path, preview_fourcc(*options.preview_path), options.rate.fps(), cv::Size(w, h))) {
       throw Error("--preview '" + *options.preview_path + "': OpenCV cannot open a video writer for it");
     }
@@ -168,7 +181,14 @@ RunSummary run_session(const HostOptions& options, const colour::ColourConfig& c
       cv::Mat bgr;
       cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
       bgr.convertTo(bgr8, CV_8UC3, 255.0);
-      preview.write(bgr8);
+      if (options.preview_path) preview.write(bgr8);
+      if (options.png_dir) {
+        std::vector<uchar> png;
+        if (!cv::imencode(".png", bgr8, png)) throw Error("--png: OpenCV cannot encode frame " + std::to_string(t));
+        std::string name = exr_frame_name(tick.tick_index);
+        name.replace(name.size() - 4, 4, ".png");
+        write_file_atomic(png_dir / name, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+      }
     }
     ++summary.ticks;
   }

@@ -35,7 +35,7 @@ TEST(HostOptions, EveryFlag) {
       {"--plugin", "p.so", "--param", "a=1", "--param", "b=x", "--fps", "29.97df", "--timecode", "01:00:00;00",
        "--frames", "7", "--realtime", "--plate", "bg.png", "--plate-colourspace", "rec709_camera", "--width", "640",
        "--height", "360", "--ocio-config", "c.ocio", "--working-space", "acescg", "--display", "HD-SDI Rec.709",
-       "--view", "Rec.1886", "--out", "o", "--preview", "p.mp4", "--log-level", "debug", "--list-params", "--exr-compression", "piz"});
+       "--view", "Rec.1886", "--out", "o", "--preview", "p.mp4", "--log-level", "debug", "--list-params", "--exr-compression", "piz", "--png", "pngs"});
   EXPECT_EQ(o.params, (std::vector<std::string>{"a=1", "b=x"}));
   EXPECT_TRUE(o.rate.drop_frame);
   EXPECT_EQ(o.start.to_string(), "01:00:00;00");
@@ -54,6 +54,7 @@ TEST(HostOptions, EveryFlag) {
   EXPECT_EQ(o.log_level, LogLevel::debug);
   EXPECT_TRUE(o.list_params);
   EXPECT_EQ(o.exr_compression, "piz");
+  EXPECT_EQ(*o.png_dir, "pngs");
   EXPECT_EQ(parse_host_options({"--plugin", "p", "--fps", "59.94df"}).frames, 60u);
 }
 

@@ -34,6 +34,7 @@ struct HostOptions {
   std::optional<std::string> display, view;  ///< --display / --view (else the config's defaults)
   std::optional<std::string> out_dir;        ///< --out
   std::optional<std::string> preview_path;   ///< --preview
+  std::optional<std::string> png_dir;        ///< --png: display-referred PNG per frame
   std::string exr_compression = "zip";       ///< --exr-compression (checked by parse_exr_compression)
   LogLevel log_level = LogLevel::info;       ///< --log-level
 };
