@@ -1,6 +1,7 @@
 // Cost of one faceover process() call through the real .so, as a host sees it:
 // lockstep (read + track one 400x300 camera frame, run the chain, draw the layer) and
-// with no camera (clear the layer + chain only), at 1280x720 and 1920x1080 layers.
+// with no camera (clear the layer + chain only), at 1280x720 and 1920x1080 layers; and
+// lockstep with a transparent layer, to separate the feedback drawing from the tracking.
 #include <benchmark/benchmark.h>
 #include <dlfcn.h>
 #include <vsp/vsp_plugin.h>
@@ -29,7 +30,7 @@ struct Plugin {
   }
 };
 
-void run(benchmark::State& state, bool camera) {
+void run(benchmark::State& state, bool camera, const char* layer_mode = "feedback") {
   static Plugin plugin;
   if (!plugin.api) {
     state.SkipWithError("cannot load " FACEOVER_PLUGIN_PATH);
@@ -46,6 +47,8 @@ void run(benchmark::State& state, bool camera) {
     plugin.api->set_param(inst, plugin.param("camera"), &cam);
     plugin.api->set_param(inst, plugin.param("camera_sync"), &sync);
   }
+  const VspParamValue mode{sizeof(VspParamValue), VSP_PARAM_STRING, 0, 0, layer_mode};
+  plugin.api->set_param(inst, plugin.param("layer_mode"), &mode);
   std::vector<float> pixels(size_t{w} * h * 4);
   VspLayer layer{sizeof layer, VSP_PIX_RGBA32F, w, h, pixels.data(), int64_t{w} * 4 * 4, "lin_rec709"};
   VspFaceFrame face{};
@@ -64,6 +67,7 @@ void run(benchmark::State& state, bool camera) {
       const VspParamValue sync{sizeof(VspParamValue), VSP_PARAM_STRING, 0, 0, "lockstep"};
       plugin.api->set_param(inst, plugin.param("camera"), &cam);
       plugin.api->set_param(inst, plugin.param("camera_sync"), &sync);
+      plugin.api->set_param(inst, plugin.param("layer_mode"), &mode);
     }
   }
   plugin.api->destroy(inst);
@@ -71,9 +75,11 @@ void run(benchmark::State& state, bool camera) {
 
 void BM_ProcessNoCamera(benchmark::State& s) { run(s, false); }
 void BM_ProcessLockstepCap12(benchmark::State& s) { run(s, true); }
+void BM_ProcessLockstepCap12Transparent(benchmark::State& s) { run(s, true, "transparent"); }
 
 }  // namespace
 
 BENCHMARK(BM_ProcessNoCamera)->Args({1280, 720})->Args({1920, 1080})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ProcessLockstepCap12)->Args({1280, 720})->Args({1920, 1080})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ProcessLockstepCap12Transparent)->Args({1280, 720})->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();
