@@ -65,3 +65,20 @@ TEST(HostClock, RealtimeNeverIssuesATickEarly) {
   EXPECT_GE(t1.host_time_ns - first.host_time_ns, clock.offset_ns(1));
   EXPECT_GE(t2.host_time_ns - first.host_time_ns, clock.offset_ns(2));
 }
+
+TEST(HostClock, NonDropFractionalRatesCountNominalFrames) {
+  // 23.976 and 59.94 NDF label frames at 24 and 60 per second with no drops; the
+  // rational rate travels with every tick.
+  Clock film(Timecode::parse("00:00:00:23", FrameRate::parse("23.976")), false);
+  const VspTick a = film.next();
+  EXPECT_EQ(a.timecode.rate_num, 24000u);
+  EXPECT_EQ(a.timecode.rate_den, 1001u);
+  EXPECT_EQ(a.timecode.drop_frame, 0);
+  EXPECT_EQ(tc_text(film.next()), "00:00:01:00");
+  Clock ndf(Timecode::parse("00:00:59:59", FrameRate::parse("59.94")), false);
+  ndf.next();
+  const VspTick b = ndf.next();
+  EXPECT_EQ(tc_text(b), "00:01:00:00");  // no labels skipped without drop-frame
+  EXPECT_EQ(b.timecode.rate_num, 60000u);
+  EXPECT_EQ(ndf.offset_ns(60000), 1001ull * 1'000'000'000ull);
+}
