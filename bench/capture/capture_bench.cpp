@@ -1,4 +1,4 @@
-// Capture benchmarks (Google Benchmark). See docs/performance/capture.md.
+// Capture benchmarks (Google Benchmark). See docs/performance.md.
 #include <arv.h>
 #include <benchmark/benchmark.h>
 #include <unistd.h>

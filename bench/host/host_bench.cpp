@@ -1,7 +1,7 @@
 // Host-side cost of one 1920x1080 frame, piece by piece and whole (everything vshost
 // does per tick except the plugin's own process()). Run:
 //   build/bin/bench_host --benchmark_min_time=1
-// and compare each row with the 40 ms budget of a 25 fps tick (docs/performance/host.md).
+// and compare each row with the 40 ms budget of a 25 fps tick (docs/performance.md).
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 

@@ -1,5 +1,5 @@
 // Facial modelling timings (paper §2): the generic head, RBF conformance, the pelted
-// texture, a package write. Numbers and the command: docs/performance/model.md.
+// texture, a package write. Numbers and the command: docs/performance.md.
 #include <filesystem>
 
 #include <benchmark/benchmark.h>
