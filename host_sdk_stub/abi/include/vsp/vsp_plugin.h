@@ -239,7 +239,10 @@ typedef struct VspPluginApi {
   const char *name;           /* human-readable                                   */
   uint32_t version_major, version_minor, version_patch;
   uint32_t param_count;
-  const VspParamInfo *params; /* param_count entries, static                      */
+  const VspParamInfo *params; /* param_count entries, static. A reader steps through
+                                 them by params[0].struct_size bytes, not by its own
+                                 sizeof(VspParamInfo), and every entry has that size, so
+                                 a table from a later minor version still reads.     */
 
   /* Makes an instance with every parameter at its default. */
   VspResult (*create)(const VspInstanceDesc *desc, VspInstance *out_instance);
