@@ -81,3 +81,19 @@ TEST(CaptureSpec, ErrorsNameThePartThatIsWrong) {
 
 }  // namespace
 }  // namespace faceover::capture
+
+TEST(CaptureSpec, StreamSettingsOverriddenOnlyWhereSet) {
+  faceover::capture::StreamSettings base;
+  base.width_px = 640;
+  base.height_px = 480;
+  base.fps = 25.0;
+  faceover::capture::StreamSettings change;
+  change.height_px = 720;
+  change.format = faceover::capture::PixelFormat::BayerRG8;
+  const auto out = base.overridden_by(change);
+  EXPECT_EQ(out.width_px, 640);
+  EXPECT_EQ(out.height_px, 720);
+  EXPECT_EQ(out.fps, 25.0);
+  EXPECT_EQ(out.format, faceover::capture::PixelFormat::BayerRG8);
+  EXPECT_FALSE(base.format.has_value());
+}

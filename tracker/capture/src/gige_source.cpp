@@ -149,11 +149,7 @@ class GigeSource final : public Source {
     if (state_ != SourceState::Streaming)
       throw Error("gige source '" + device_id_ + "': cannot reconfigure while the camera is " +
                   std::string(source_state_name(state_)));
-    StreamSettings merged = spec_.settings;
-    if (settings.width_px) merged.width_px = settings.width_px;
-    if (settings.height_px) merged.height_px = settings.height_px;
-    if (settings.fps) merged.fps = settings.fps;
-    if (settings.format) merged.format = settings.format;
+    StreamSettings merged = spec_.settings.overridden_by(settings);
     stop_stream();
     try {
       apply_settings(merged);

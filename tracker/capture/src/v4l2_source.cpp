@@ -141,11 +141,7 @@ class V4l2Source final : public Source {
   void reconfigure(const StreamSettings& settings) override {
     if (state_ != SourceState::Streaming)
       throw Error(where() + ": cannot reconfigure while the device is " + std::string(source_state_name(state_)));
-    StreamSettings merged = spec_.settings;
-    if (settings.width_px) merged.width_px = settings.width_px;
-    if (settings.height_px) merged.height_px = settings.height_px;
-    if (settings.fps) merged.fps = settings.fps;
-    if (settings.format) merged.format = settings.format;
+    StreamSettings merged = spec_.settings.overridden_by(settings);
     const StreamSettings previous = spec_.settings;
     disconnect();  // buffers must be freed before S_FMT may change their size
     spec_.settings = merged;

@@ -44,6 +44,16 @@ struct StreamSettings {
   std::optional<int> height_px;
   std::optional<double> fps;
   std::optional<PixelFormat> format;
+
+  /// These settings with every field that `changes` sets replaced by its value.
+  [[nodiscard]] StreamSettings overridden_by(const StreamSettings& changes) const {
+    StreamSettings out = *this;
+    if (changes.width_px) out.width_px = changes.width_px;
+    if (changes.height_px) out.height_px = changes.height_px;
+    if (changes.fps) out.fps = changes.fps;
+    if (changes.format) out.format = changes.format;
+    return out;
+  }
 };
 
 struct SourceSpec {
