@@ -1,10 +1,45 @@
 #include "instance.h"
 
 #include <cstring>
+#include <filesystem>
 
+#include "faceover/anim/osc.h"
+#include "faceover/capture/spec.h"
+#include "faceover/colour/colour.h"
 #include "pipeline.h"
 
 namespace faceover::plugin {
+namespace {
+
+VspResult validate(ParamId id, const Settings& s) {
+  try {
+    switch (id) {
+      case ParamId::Camera:
+        if (!s.camera.empty()) (void)faceover::capture::SourceSpec::parse(s.camera);
+        break;
+      case ParamId::OscTarget:
+        if (!s.osc_target.empty()) (void)faceover::anim::OscConfig::parse_target(s.osc_target);
+        break;
+      case ParamId::CameraColourspace:
+        faceover::colour::ColourConfig::load(host_ocio_config()).require_colour_space(s.camera_colourspace);
+        break;
+      case ParamId::Profile:
+        if (!s.profile.empty() && !std::filesystem::is_regular_file(s.profile)) {
+          host_log(VSP_LOG_ERROR, "faceover: parameter 'profile': no such file '" + s.profile + "'");
+          return VSP_ERR_IO;
+        }
+        break;
+      default: break;
+    }
+  } catch (const std::exception& e) {
+    host_log(VSP_LOG_ERROR, std::string("faceover: parameter '") + param_table()[static_cast<uint32_t>(id)].name +
+                                "': " + e.what());
+    return VSP_ERR_INVALID_ARG;
+  }
+  return VSP_OK;
+}
+
+}  // namespace
 
 Instance::Instance(const VspInstanceDesc& desc) : desc_(desc), settings_(Settings::defaults()) {}
 
@@ -18,6 +53,9 @@ VspResult Instance::set_param(uint32_t index, const VspParamValue& value) {
     host_log(VSP_LOG_ERROR, "faceover: " + error);
     return r;
   }
+  // Catch what can be judged now, so the host hears it from set_param rather than
+  // from a log line once the pipeline starts.
+  if (const VspResult v = validate(static_cast<ParamId>(index), next); v != VSP_OK) return v;
   if (param_table()[index].flags & VSP_PARAM_FLAG_RESTART) restart_pending_ = true;
   settings_ = std::move(next);
   if (pipeline_ && !restart_pending_) pipeline_->update_live_settings(settings_);

@@ -166,3 +166,29 @@ TEST_F(PluginEntry, RefusesAWrongLayerAndBadParamsButKeepsWorking) {
   EXPECT_LT(info.latency_frames, 100u);
   api->destroy(inst);
 }
+
+// Values that can be judged when they are set are refused then, with a reason, and
+// leave the previous value in force.
+TEST_F(PluginEntry, RefusesMalformedCameraOscProfileAndColourSpace) {
+  const VspPluginApi* api = load();
+  ASSERT_NE(api, nullptr);
+  VspInstance inst = nullptr;
+  const VspInstanceDesc desc{sizeof desc, 16, 16, 25, 1, 0};
+  ASSERT_EQ(api->create(&desc, &inst), VSP_OK);
+  auto set = [&](const char* name, const char* value) {
+    const VspParamValue v{sizeof(VspParamValue), VSP_PARAM_STRING, 0, 0, value};
+    return api->set_param(inst, param(api, name), &v);
+  };
+  EXPECT_EQ(set("camera", "usb:/dev/video0"), VSP_ERR_INVALID_ARG);
+  EXPECT_TRUE(sink_.contains("usb:/dev/video0"));
+  EXPECT_EQ(set("camera", "file:/tmp/x.mp4?widht=3"), VSP_ERR_INVALID_ARG);
+  EXPECT_EQ(set("osc_target", "127.0.0.1:notaport"), VSP_ERR_INVALID_ARG);
+  EXPECT_EQ(set("profile", "/nonexistent/actor.json"), VSP_ERR_IO);
+  EXPECT_TRUE(sink_.contains("/nonexistent/actor.json"));
+  EXPECT_EQ(set("camera_colourspace", "not_a_space"), VSP_ERR_INVALID_ARG);
+  EXPECT_TRUE(sink_.contains("srgb_texture")) << "the refusal lists the valid spaces";
+  EXPECT_EQ(set("camera", "gige:"), VSP_OK);
+  EXPECT_EQ(set("osc_target", "127.0.0.1:9000"), VSP_OK);
+  api->destroy(inst);
+}
+
