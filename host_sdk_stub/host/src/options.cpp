@@ -51,6 +51,9 @@ picture
                             (default: a generated neutral studio gradient)
   --plate-colourspace NAME  the plate's OCIO colour space (default: srgb_texture,
                             lin_rec709 for EXR)
+  --plate-delay N|auto      delay the plate by N frames (auto: the plugin's declared
+                            latency), so a latent face layer lines up with its video
+                            (default 0)
   --width PX --height PX    output size (default: the plate's size, else 1280x720)
 colour
   --ocio-config PATH        OCIO config (default: $OCIO, else faceover://default)
@@ -106,6 +109,14 @@ HostOptions parse_host_options(const std::vector<std::string>& args) {
       o.plate = value();
     } else if (flag == "--plate-colourspace") {
       o.plate_colourspace = value();
+    } else if (flag == "--plate-delay") {
+      const std::string v = value();
+      if (v == "auto") {
+        o.plate_delay_auto = true;
+      } else {
+        o.plate_delay_auto = false;
+        o.plate_delay_frames = parse_number<uint32_t>(flag, v, 0, 1000);
+      }
     } else if (flag == "--width") {
       o.width_px = parse_number<int>(flag, value(), 1, 16384);
     } else if (flag == "--height") {

@@ -128,9 +128,15 @@ RunSummary run_session(const HostOptions& options, const colour::ColourConfig& c
   cv::Mat bgr8;
   const std::string& ws = colour.working_space;
 
+  const uint64_t plate_delay = options.plate_delay_auto ? info.latency_frames : options.plate_delay_frames;
+  if (plate_delay > 0) logger.info("plate delayed by " + std::to_string(plate_delay) + " frame(s)");
+  const ImageRGBA* held_plate = nullptr;
   for (uint64_t t = 0; t < options.frames; ++t) {
     const VspTick tick = clock.next();
-    const ImageRGBA& plate_frame = plate->next(w, h);
+    // The plate's first frame is held for plate_delay ticks, so from then on tick t shows
+    // plate frame t - plate_delay under the layer the plugin made from the same moment.
+    if (t == 0 || t > plate_delay) held_plate = &plate->next(w, h);
+    const ImageRGBA& plate_frame = *held_plate;
 
     layer.fill(0, 0, 0, 0);
     VspLayer vsp_layer = layer.as_layer(ws);

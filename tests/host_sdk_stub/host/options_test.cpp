@@ -79,3 +79,12 @@ TEST(HostOptions, HelpNeedsNoPlugin) {
   EXPECT_TRUE(parse_host_options({"--help"}).help);
   EXPECT_NE(vshost_usage().find("--list-params"), std::string::npos);
 }
+
+TEST(HostOptions, PlateDelayTakesFramesOrAuto) {
+  EXPECT_EQ(parse_host_options({"--plugin", "p.so"}).plate_delay_frames, 0u);
+  EXPECT_FALSE(parse_host_options({"--plugin", "p.so"}).plate_delay_auto);
+  EXPECT_EQ(parse_host_options({"--plugin", "p.so", "--plate-delay", "7"}).plate_delay_frames, 7u);
+  EXPECT_TRUE(parse_host_options({"--plugin", "p.so", "--plate-delay", "auto"}).plate_delay_auto);
+  EXPECT_NE(error_of({"--plugin", "p.so", "--plate-delay", "-1"}).find("--plate-delay"), std::string::npos);
+  EXPECT_NE(error_of({"--plugin", "p.so", "--plate-delay", "soon"}).find("--plate-delay"), std::string::npos);
+}

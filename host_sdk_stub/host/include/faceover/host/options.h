@@ -28,6 +28,10 @@ struct HostOptions {
   bool realtime = false;                     ///< --realtime
   std::optional<std::string> plate;          ///< --plate
   std::optional<std::string> plate_colourspace;  ///< --plate-colourspace
+  /// --plate-delay N|auto: hold the plate's first frame N ticks so plate frame t - N lies
+  /// under the layer of tick t; auto = the plugin's declared latency_frames (0 = off).
+  uint32_t plate_delay_frames = 0;
+  bool plate_delay_auto = false;
   std::optional<int> width_px, height_px;    ///< --width / --height
   std::optional<std::string> ocio_config;    ///< --ocio-config (else $OCIO, else default)
   std::optional<std::string> working_space;  ///< --working-space (else the scene_linear role)
