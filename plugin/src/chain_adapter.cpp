@@ -57,15 +57,11 @@ void ChainAdapter::push(const faceover::tracker::Observation& obs, uint64_t sour
   s.roll_rad = obs.roll_rad;
   // The tracker's AUs and the chain's channels are the same FACS units (2, 4, 6, 9, 12,
   // 16, 20, 26); map by FACS number, not by position, so neither order binds the other.
-  // The paper (§3.1) gives the wrinkle detectors a bivalent output, but derives "values
-  // of the level" of the mouth AUs 16, 20 and 26 from the mouth's measured size: those
-  // take the tracker's continuous intensity, the others its 0/1 state.
+  // The tracker says what the chain takes per AU (AuReading::activation: the paper's
+  // 0/1 for the wrinkle detectors, the measured level for the mouth AUs).
   for (std::size_t i = 0; i < faceover::tracker::kActionUnitCount; ++i) {
-    const int facs = faceover::tracker::facs_number(i);
-    if (auto idx = faceover::anim::tracked_au_index(facs)) {
-      const bool mouth = facs == 16 || facs == 20 || facs == 26;
-      s.au[static_cast<std::size_t>(*idx)] = mouth ? obs.aus[i].intensity : static_cast<float>(obs.aus[i].state);
-    }
+    if (auto idx = faceover::anim::tracked_au_index(faceover::tracker::facs_number(i)))
+      s.au[static_cast<std::size_t>(*idx)] = obs.aus[i].activation;
   }
   s.confidence = obs.confidence;
   s.source_timestamp_ns = obs.timestamp_ns;

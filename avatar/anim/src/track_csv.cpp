@@ -50,6 +50,7 @@ std::vector<TrackRow> parse_track_csv(const std::string& text, const std::string
   // Optional columns faceover-track also writes: the camera's sequence, capture time and
   // the tracker's confidence.
   std::optional<size_t> col_sequence, col_timestamp, col_confidence;
+  std::array<std::optional<size_t>, 8> col_activation{};
   while (std::getline(in, line)) {
     ++n;
     if (line.empty() || line == "\r" || line[0] == '#') continue;
@@ -66,6 +67,8 @@ std::vector<TrackRow> parse_track_csv(const std::string& text, const std::string
         if (cells[c] == "sequence") col_sequence = c;
         if (cells[c] == "timestamp_ns") col_timestamp = c;
         if (cells[c] == "confidence") col_confidence = c;
+        for (size_t a = 0; a < 8; ++a)
+          if (cells[c] == "au" + std::to_string(kTrackedAus[a]) + "_activation") col_activation[a] = c;
       }
       header = true;
       continue;
@@ -100,8 +103,11 @@ std::vector<TrackRow> parse_track_csv(const std::string& text, const std::string
     t.pitch_rad = num(7, opt) * deg;
     t.roll_rad = num(8, opt) * deg;
     for (size_t a = 0; a < 8; ++a) {
-      const double v = num(11 + a, opt);
-      if (v < 0 || v > 1) throw fail(11 + a, "AU activation must be within 0..1");
+      // faceover-track's auN_activation (the level for mouth AUs) wins over the 0/1 column.
+      const bool has_level = col_activation[a] && *col_activation[a] < cells.size() && !cells[*col_activation[a]].empty();
+      const size_t c = has_level ? *col_activation[a] : 11 + a;
+      const double v = num(c, opt);
+      if (v < 0 || v > 1) throw fail(c, "AU activation must be within 0..1");
       t.au[a] = static_cast<float>(v);
     }
     t.confidence = t.found ? 1.0f : 0.0f;

@@ -73,3 +73,17 @@ TEST(AnimTrackCsv, UsesTheTrackersSequenceTimestampAndConfidenceColumns) {
   EXPECT_NE(error_of(kHeader + ",sequence\n0,1,1,1,1,1,0,0,0,0,0,0,0,0,0,0,0,0,0,-3\n").find("column sequence: '-3'"),
             std::string::npos);
 }
+
+TEST(AnimTrackCsv, ActivationColumnsTakeThePlaceOfTheZeroOneColumns) {
+  const std::string text = kHeader + ",au26_activation,au16_activation\n" +
+                           "0,1,210,140,190,141,0,0,0,0.6,0.1,0,0,0,0,0,0,0,0,0.35,\n" +
+                           "1,1,210,140,190,141,0,0,0,0.6,0.1,0,0,0,0,0,1,0,1,0.8,0.25\n";
+  const auto rows = parse_track_csv(text, "t.csv", faceover::FrameRate{});
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_FLOAT_EQ(rows[0].sample.au[7], 0.35f);  // au26 from its level, not its 0
+  EXPECT_FLOAT_EQ(rows[0].sample.au[5], 0.0f);   // empty au16_activation: the 0/1 column
+  EXPECT_FLOAT_EQ(rows[1].sample.au[7], 0.8f);
+  EXPECT_FLOAT_EQ(rows[1].sample.au[5], 0.25f);
+  EXPECT_NE(error_of(kHeader + ",au26_activation\n0,1,1,1,1,1,0,0,0,0,0,0,0,0,0,0,0,0,0,1.5\n").find("within 0..1"),
+            std::string::npos);
+}

@@ -56,6 +56,25 @@ TEST(TrackCsv, RowValuesUnitsAndColumnCount) {
   EXPECT_EQ(f[18], "1");   // au26
   EXPECT_EQ(f[19], "9");   // sequence
   EXPECT_EQ(f[21], "tracked");
+  // The trailing auN_activation columns carry AuReading::activation.
+  EXPECT_EQ(fields(header)[f.size() - 1], "au26_activation");
+  EXPECT_EQ(fields(header)[f.size() - 8], "au2_activation");
+}
+
+TEST(TrackCsv, ActivationColumnsCarryTheChainsInput) {
+  Observation o;
+  o.found = true;
+  o.status = TrackStatus::Tracked;
+  o.aus[7].state = 0;
+  o.aus[7].activation = 0.375f;  // AU26: a level
+  o.aus[0].state = 1;
+  o.aus[0].activation = 1.f;     // AU2: a state
+  std::string row = csv_row(1, 1, o);
+  row.pop_back();
+  const auto f = fields(row);
+  EXPECT_EQ(f[18], "0");              // au26, the 0/1 column of the issue
+  EXPECT_EQ(f[f.size() - 1], "0.3750");  // au26_activation
+  EXPECT_EQ(f[f.size() - 8], "1.0000");  // au2_activation
 }
 
 TEST(TrackCsv, NotFoundRowHasEmptyMeasuresAndZeroAus) {

@@ -163,6 +163,32 @@ TEST_F(RealFootage, ObservationsAreCompleteAndConsistent) {
   EXPECT_LT(profile_->neutral.eye_separation_px, 56);
 }
 
+// What the animation chain takes: wrinkle AUs as their 0/1 state, mouth AUs as their
+// level; the jaw level is higher on the hand-marked open-mouth frames than on closed ones.
+TEST_F(RealFootage, ActivationIsTheStateForWrinklesAndTheLevelForTheMouth) {
+  for (const auto& o : *obs_) {
+    if (!o.found) continue;
+    for (std::size_t i = 0; i < kActionUnitCount; ++i) {
+      const int facs = facs_number(i);
+      const bool mouth = facs == 16 || facs == 20 || facs == 26;
+      EXPECT_EQ(o.aus[i].activation, mouth ? o.aus[i].intensity : float(o.aus[i].state)) << "AU" << facs;
+      EXPECT_GE(o.aus[i].activation, 0.f);
+      EXPECT_LE(o.aus[i].activation, 1.f);
+    }
+  }
+  double open_sum = 0, closed_sum = 0;
+  int open_n = 0, closed_n = 0;
+  for (const auto& [frame, t] : *truth_) {
+    if (t.mouth_open < 0 || frame >= int(obs_->size())) continue;
+    const float jaw = (*obs_)[size_t(frame)].au(ActionUnit::Au26).activation;
+    (t.mouth_open ? open_sum : closed_sum) += jaw;
+    ++(t.mouth_open ? open_n : closed_n);
+  }
+  ASSERT_GT(open_n, 3);
+  ASSERT_GT(closed_n, 3);
+  EXPECT_GT(open_sum / open_n, closed_sum / closed_n + 0.1) << "mean AU26 level open vs closed";
+}
+
 TEST_F(RealFootage, SavedProfileTracksTheClipFromItsFirstFrame) {
   const fs::path dir = fs::temp_directory_path() / ("faceover_tracker_clip_" + std::to_string(::getpid()));
   fs::create_directories(dir);

@@ -36,7 +36,11 @@ std::string csv_header() {
     const std::string n = std::to_string(facs_number(i));
     h += ",au" + n + "_score,au" + n + "_threshold";
   }
-  h += ",eyes_us,mouth_us,wrinkles_us,total_us\n";
+  h += ",eyes_us,mouth_us,wrinkles_us,total_us";
+  // What the animation chain takes per AU (tracker.h AuReading::activation): the 0/1
+  // columns above for the wrinkle AUs, the measured level for the mouth AUs.
+  for (std::size_t i = 0; i < kActionUnitCount; ++i) h += ",au" + std::to_string(facs_number(i)) + "_activation";
+  h += "\n";
   return h;
 }
 
@@ -78,6 +82,7 @@ std::string csv_row(uint64_t frame, uint64_t sequence, const Observation& o) {
   num(r, o.timings.mouth_us, 1);
   num(r, o.timings.wrinkles_us, 1);
   num(r, o.timings.total_us, 1);
+  for (const auto& au : o.aus) num(r, o.found ? au.activation : 0.0, 4);
   r += "\n";
   return r;
 }

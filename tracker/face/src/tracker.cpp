@@ -210,9 +210,10 @@ void FaceTracker::measure(const cv::Mat& bgr, Observation& obs) {
   obs.mouth_bounds_px = m.bounds_px;
   obs.mouth_outline = m.outline_mask;
   const double aspect = m.width > 0 ? m.height / m.width : 0.0;
-  obs.aus[5] = {aspect, config_.mouth.pucker_min_aspect, int(m.au16), m.au16_intensity};
-  obs.aus[6] = {m.width, config_.mouth.stretch_width, int(m.au20), m.au20_intensity};
-  obs.aus[7] = {m.height, config_.mouth.jaw_drop_height, int(m.au26), m.au26_intensity};
+  // Mouth AUs are levels (paper §3.1): the chain takes their intensity.
+  obs.aus[5] = {aspect, config_.mouth.pucker_min_aspect, int(m.au16), m.au16_intensity, m.au16_intensity};
+  obs.aus[6] = {m.width, config_.mouth.stretch_width, int(m.au20), m.au20_intensity, m.au20_intensity};
+  obs.aus[7] = {m.height, config_.mouth.jaw_drop_height, int(m.au26), m.au26_intensity, m.au26_intensity};
   obs.timings.mouth_us = us_since(t);
 
   t = Clock::now();
@@ -238,7 +239,8 @@ void FaceTracker::measure(const cv::Mat& bgr, Observation& obs) {
     const double threshold = d.threshold();
     const bool active = d.push(scores[i]);
     const float intensity = threshold > 0 ? float(std::clamp((scores[i] - threshold) / threshold, 0.0, 1.0)) : 0.f;
-    obs.aus[kDetectorAu[i]] = {scores[i], threshold, active ? 1 : 0, intensity};
+    // Wrinkle detectors are bivalent (paper §3.1): the chain takes their state.
+    obs.aus[kDetectorAu[i]] = {scores[i], threshold, active ? 1 : 0, intensity, active ? 1.f : 0.f};
   }
   obs.timings.wrinkles_us = us_since(t);
 }

@@ -8,7 +8,9 @@
 // If the header also has columns named sequence, timestamp_ns and confidence (as
 // faceover-track writes them), they give source_sequence, source_timestamp_ns and
 // confidence; otherwise source_sequence is the frame column, source_timestamp_ns is
-// frame × frame duration at the given rate and confidence is 1 when found.
+// frame × frame duration at the given rate and confidence is 1 when found. Columns
+// au<N>_activation (faceover-track writes them: the level for the mouth AUs 16/20/26,
+// the 0/1 state for the wrinkle AUs) take the place of the 0/1 au<N> columns.
 //
 // Errors: faceover::Error "<file>:<line>: column <name>: <what>".
 #pragma once

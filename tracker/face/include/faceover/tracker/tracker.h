@@ -45,6 +45,10 @@ struct AuReading {
   double threshold = 0;  ///< threshold in force this frame (same units as score)
   int state = 0;         ///< bivalent output 0/1 (the paper's)
   float intensity = 0;   ///< beyond the paper: 0..1, (score − threshold)/threshold clamped
+  /// 0..1, what an animation chain takes: the paper gives the wrinkle detectors (AU 2,
+  /// 4, 6, 9, 12) a bivalent output, so `state`; for the mouth AUs (16, 20, 26) it derives
+  /// "values of the level" from the mouth's measured size, so `intensity`.
+  float activation = 0;
 };
 
 enum class TrackStatus : uint32_t {
