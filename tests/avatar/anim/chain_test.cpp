@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "candide_reference.h"
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -129,7 +131,10 @@ TEST(AnimChain, PushFromTheTrackingThreadWhileTheHostTicks) {
 }
 
 TEST(AnimChain, UserWfmModelIsUsedWhenConfigured) {
-  const std::filesystem::path ref = FACEOVER_SOURCE_DIR "/../shared/reference/candide3/candide3_v3.1.6.wfm";
+  // The user's model here is the reference CANDIDE-3 file, which the project may not
+  // ship or commit (its terms are unknown): present beside the checkout in CI, absent
+  // elsewhere, where this test has nothing to load.
+  const std::filesystem::path ref = candide_reference_path();
   if (!std::filesystem::exists(ref)) GTEST_SKIP() << ref << " absent; comparison not run";
   ChainConfig c = quiet();
   c.model_wfm = ref;
