@@ -204,7 +204,18 @@ Pipeline::Pipeline(const VspInstanceDesc& desc, const Settings& settings) : impl
     host_log(VSP_LOG_ERROR, std::string("faceover: tracker: ") + e.what());
     return;
   }
-  if (settings.camera_sync == "live") p.worker = std::thread([&p] { p.run_live(); });
+  if (settings.camera_sync == "live")
+    p.worker = std::thread([&p] {
+      // Nothing may escape a thread of the plugin's: an exception here would terminate
+      // the host. The tick carries on without a face (tracked = 0).
+      try {
+        p.run_live();
+      } catch (const std::exception& e) {
+        host_log(VSP_LOG_ERROR, std::string("faceover: tracking stopped: ") + e.what());
+      } catch (...) {
+        host_log(VSP_LOG_ERROR, "faceover: tracking stopped: unknown exception");
+      }
+    });
 }
 
 Pipeline::~Pipeline() {
