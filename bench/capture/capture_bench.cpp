@@ -65,11 +65,12 @@ class PoolSource final : public Source {
   uint64_t next_ = 0;
 };
 
-// Lossless hand-off: every frame crosses threads; time per iteration = per frame.
-void BM_HandOffLossless(benchmark::State& state) {
+// Every frame of `source` through a lossless CaptureThread: each crosses threads, so the
+// time per iteration is the time per frame.
+void run_lossless(benchmark::State& state, std::unique_ptr<Source> source) {
   CaptureOptions options;
   options.lossless = true;
-  CaptureThread capture(std::make_unique<PoolSource>(size_for(state.range(0))), options);
+  CaptureThread capture(std::move(source), options);
   capture.start();
   for (auto _ : state) {
     auto frame = capture.wait_latest(1000ms);
@@ -78,6 +79,11 @@ void BM_HandOffLossless(benchmark::State& state) {
   }
   capture.stop();
   state.SetItemsProcessed(state.iterations());
+}
+
+// Lossless hand-off alone: the pool's frames are shared, not converted or copied.
+void BM_HandOffLossless(benchmark::State& state) {
+  run_lossless(state, std::make_unique<PoolSource>(size_for(state.range(0))));
 }
 
 // Capture + Bayer conversion + hand-off in the default newest-wins mode: what a consumer
@@ -108,17 +114,7 @@ class BayerSource final : public Source {
 };
 
 void BM_CaptureBayerLossless(benchmark::State& state) {
-  CaptureOptions options;
-  options.lossless = true;
-  CaptureThread capture(std::make_unique<BayerSource>(size_for(state.range(0))), options);
-  capture.start();
-  for (auto _ : state) {
-    auto frame = capture.wait_latest(1000ms);
-    if (!frame) state.SkipWithError("no frame");
-    benchmark::DoNotOptimize(frame);
-  }
-  capture.stop();
-  state.SetItemsProcessed(state.iterations());
+  run_lossless(state, std::make_unique<BayerSource>(size_for(state.range(0))));
 }
 
 // The fake GigE camera process at 2048x2048 Mono8 and its highest frame rate, received

@@ -83,6 +83,8 @@ TEST(AnimBuiltinModel, EveryTrackedAuMovesPointsInDepthToo) {
 // The reference comparison: faceover's own model against Ahlberg's CANDIDE-3.1.6,
 // both normalised to eye separation and centred between the pupils.
 TEST(AnimBuiltinModel, FdpPlacementAgreesWithCandide3) {
+  // Skipped only where ../shared is not beside the checkout (CI has it): the reference
+  // may not be shipped or committed (candide_reference.h), so there is nothing to compare.
   if (!std::filesystem::exists(candide_reference_path()))
     GTEST_SKIP() << "reference " << candide_reference_path() << " absent; comparison not run";
   const FaceModel ours = builtin_face_model();
@@ -115,6 +117,8 @@ TEST(AnimBuiltinModel, FdpPlacementAgreesWithCandide3) {
 }
 
 TEST(AnimBuiltinModel, AuDirectionsAgreeWithCandide3) {
+  // Skipped only where ../shared is not beside the checkout (CI has it): the reference
+  // may not be shipped or committed (candide_reference.h), so there is nothing to compare.
   if (!std::filesystem::exists(candide_reference_path()))
     GTEST_SKIP() << "reference " << candide_reference_path() << " absent; comparison not run";
   const FaceModel ours = builtin_face_model();
@@ -153,6 +157,8 @@ TEST(AnimBuiltinModel, AuDirectionsAgreeWithCandide3) {
 }
 
 TEST(AnimBuiltinModel, AddedAusAgreeWithCandideFapUnitDirections) {
+  // Skipped only where ../shared is not beside the checkout (CI has it): the reference
+  // may not be shipped or committed (candide_reference.h), so there is nothing to compare.
   if (!std::filesystem::exists(candide_reference_path()))
     GTEST_SKIP() << "reference " << candide_reference_path() << " absent; comparison not run";
   const FaceModel ours = builtin_face_model();

@@ -98,6 +98,8 @@ TEST(AnimWfm, SmallModelNeedsAnFdpMap) {
 }
 
 TEST(AnimWfm, Candide3MapPutsEveryFdpOnItsSide) {
+  // Skipped only where ../shared is not beside the checkout (CI has it): the reference
+  // may not be shipped or committed (candide_reference.h), so there is nothing to compare.
   if (!std::filesystem::exists(candide_reference_path()))
     GTEST_SKIP() << "reference " << candide_reference_path() << " absent; comparison not run";
   const WfmFile w = read_wfm(candide_reference_path());
@@ -126,6 +128,8 @@ TEST(AnimWfm, Candide3MapPutsEveryFdpOnItsSide) {
 }
 
 TEST(AnimWfm, Candide3LoadsWithItsAusAndTheSynthesisedOnes) {
+  // Skipped only where ../shared is not beside the checkout (CI has it): the reference
+  // may not be shipped or committed (candide_reference.h), so there is nothing to compare.
   if (!std::filesystem::exists(candide_reference_path()))
     GTEST_SKIP() << "reference " << candide_reference_path() << " absent; comparison not run";
   const FaceModel m = face_model_from_wfm(read_wfm(candide_reference_path()), "candide3");
