@@ -397,18 +397,12 @@ class GigeSource final : public Source {
   void declare_lost() {
     state_ = SourceState::Lost;
     ++counters_.losses;
-    backoff_ns_ = to_ns(options_.reconnect_backoff_initial);
-    next_attempt_ns_ = monotonic_now_ns() + backoff_ns_;
+    reconnect_.lost(options_);
     disconnect(/*device_gone=*/true);
   }
 
   void try_reconnect(uint64_t deadline_ns) {
-    const uint64_t now = monotonic_now_ns();
-    if (now < next_attempt_ns_) {
-      const uint64_t until = std::min(deadline_ns, next_attempt_ns_);
-      if (until > now) std::this_thread::sleep_for(std::chrono::nanoseconds(until - now));
-      if (monotonic_now_ns() < next_attempt_ns_) return;
-    }
+    if (!reconnect_.wait_until_due(deadline_ns)) return;
     state_ = SourceState::Reconnecting;
     try {
       connect();
@@ -417,8 +411,7 @@ class GigeSource final : public Source {
       have_last_id_ = false;
     } catch (const Error&) {
       state_ = SourceState::Reconnecting;
-      backoff_ns_ = std::min(backoff_ns_ * 2, to_ns(options_.reconnect_backoff_max));
-      next_attempt_ns_ = monotonic_now_ns() + backoff_ns_;
+      reconnect_.failed(options_);
     }
   }
 
@@ -513,8 +506,7 @@ class GigeSource final : public Source {
   SourceInfo info_;
   uint64_t loss_timeout_ns_ = 500'000'000ULL;
   uint64_t last_buffer_ns_ = 0;
-  uint64_t backoff_ns_ = 0;
-  uint64_t next_attempt_ns_ = 0;
+  ReconnectSchedule reconnect_;
   bool have_last_id_ = false;
   uint64_t last_id_ = 0;
   uint64_t sequence_base_ = 0;

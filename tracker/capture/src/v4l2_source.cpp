@@ -335,27 +335,20 @@ class V4l2Source final : public Source {
   void declare_lost() {
     state_ = SourceState::Lost;
     ++counters_.losses;
-    backoff_ns_ = static_cast<uint64_t>(options_.reconnect_backoff_initial.count()) * 1'000'000ULL;
-    next_attempt_ns_ = monotonic_now_ns() + backoff_ns_;
+    reconnect_.lost(options_);
     sequence_base_ = numbered_any_ ? sequence_ + 1 : 0;
     disconnect();
   }
 
   void try_reconnect(uint64_t deadline_ns) {
-    const uint64_t now = monotonic_now_ns();
-    if (now < next_attempt_ns_) {
-      const uint64_t until = std::min(deadline_ns, next_attempt_ns_);
-      if (until > now) std::this_thread::sleep_for(std::chrono::nanoseconds(until - now));
-      if (monotonic_now_ns() < next_attempt_ns_) return;
-    }
+    if (!reconnect_.wait_until_due(deadline_ns)) return;
     state_ = SourceState::Reconnecting;
     try {
       connect();
       ++counters_.reconnects;
     } catch (const Error&) {
       state_ = SourceState::Reconnecting;
-      backoff_ns_ = std::min<uint64_t>(backoff_ns_ * 2, static_cast<uint64_t>(options_.reconnect_backoff_max.count()) * 1'000'000ULL);
-      next_attempt_ns_ = monotonic_now_ns() + backoff_ns_;
+      reconnect_.failed(options_);
     }
   }
 
@@ -378,8 +371,7 @@ class V4l2Source final : public Source {
   SourceInfo info_;
   uint64_t loss_timeout_ns_ = 500'000'000ULL;
   uint64_t last_frame_ns_ = 0;
-  uint64_t backoff_ns_ = 0;
-  uint64_t next_attempt_ns_ = 0;
+  ReconnectSchedule reconnect_;
   bool have_sequence_ = false;
   uint32_t last_sequence_ = 0;
   uint64_t sequence_base_ = 0;
