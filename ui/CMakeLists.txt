@@ -15,7 +15,7 @@ faceover_library(faceover_studio ALIAS faceover::studio
           include/faceover/studio/plots.h include/faceover/studio/calibration_page.h
           include/faceover/studio/overrides_page.h include/faceover/studio/monitor_page.h
           include/faceover/studio/main_window.h
-  PUBLIC_LIBS Qt6::Widgets faceover::model faceover::render faceover::tracker faceover::capture
+  PUBLIC_LIBS Qt6::Widgets faceover::model faceover::puppet faceover::render faceover::tracker faceover::capture
               faceover::anim faceover::colour faceover::support
   PRIVATE_LIBS opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads)
 set_target_properties(faceover_studio PROPERTIES AUTOMOC ON)

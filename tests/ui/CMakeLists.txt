@@ -43,10 +43,11 @@ studio_qtest(studio_build_page_test NAME StudioBuild SOURCES build_page_test.cpp
   FIXTURES studio_photos)
 studio_qtest(studio_calibration_page_test NAME StudioCalibration SOURCES calibration_page_test.cpp
   FUNCTIONS calibrateOnCap12ThenFaceoverTrackUsesTheSameThresholds cameraFailingMidCalibrationKeepsTheCalibration
-            otherVersionOrDamagedProfilesAreRefused
+            otherVersionOrDamagedProfilesAreRefused mouthThresholdWrittenByTheAppChangesTheTrackersAuState
   LOCKS gvcp_discovery_port)
 studio_qtest(studio_overrides_page_test NAME StudioOverrides SOURCES overrides_page_test.cpp
-  FUNCTIONS muteAu26WrittenByTheAppSilencesOpenJawInThePlugin firDelayShownBesideTheSetting)
+  FUNCTIONS muteAu26WrittenByTheAppSilencesOpenJawInThePlugin firDelayShownBesideTheSetting
+            profileAndOverridesAreOneWriteAFailedOverrideStepKeepsTheOldFile)
 studio_qtest(studio_monitor_page_test NAME StudioMonitor SOURCES monitor_page_test.cpp
-  FUNCTIONS monitorFollowsTheCameraAndMovesTheAvatar
+  FUNCTIONS monitorFollowsTheCameraAndMovesTheAvatar previewMouthOpensOnHandMarkedOpenFrames
   FIXTURES studio_photos)

@@ -4,7 +4,10 @@
 #include <QProcess>
 #include <QtTest>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -38,6 +41,7 @@ class CalibrationPageTest : public QObject {
   void calibrateOnCap12ThenFaceoverTrackUsesTheSameThresholds();
   void cameraFailingMidCalibrationKeepsTheCalibration();
   void otherVersionOrDamagedProfilesAreRefused();
+  void mouthThresholdWrittenByTheAppChangesTheTrackersAuState();
 };
 
 void CalibrationPageTest::calibrateOnCap12ThenFaceoverTrackUsesTheSameThresholds() {
@@ -138,9 +142,15 @@ void CalibrationPageTest::otherVersionOrDamagedProfilesAreRefused() {
     return dir + "/" + name;
   };
   auto other = j;
-  other["version"] = 3;  // a version this tracker does not read (it writes 2 since issue 12)
-  QVERIFY(!page.load_profile(write("v2.json", other.dump())));
-  QVERIFY2(page.last_message().contains("v2.json") && page.last_message().contains("version"), qPrintable(page.last_message()));
+  other["version"] = faceover::tracker::kProfileVersion + 1;  // a version this tracker does not read
+  QVERIFY(!page.load_profile(write("v_next.json", other.dump())));
+  QVERIFY2(page.last_message().contains("v_next.json") && page.last_message().contains("version"),
+           qPrintable(page.last_message()));
+  // A version-2 profile (before the mouth thresholds were stored) still loads.
+  auto v2 = j;
+  v2["version"] = 2;
+  v2.erase("mouth_aus");
+  QVERIFY2(page.load_profile(write("v2.json", v2.dump())), qPrintable(page.last_message()));
   QVERIFY(!page.load_profile(write("damaged.json", j.dump().substr(0, 40))));
   QVERIFY2(page.last_message().contains("damaged.json") && page.last_message().contains("not valid JSON"),
            qPrintable(page.last_message()));
@@ -151,6 +161,93 @@ void CalibrationPageTest::otherVersionOrDamagedProfilesAreRefused() {
   QVERIFY(page.last_was_error());
   // The good one still loads afterwards.
   QVERIFY(page.load_profile(dir + "/good.json"));
+}
+
+namespace {
+
+struct Track {
+  int found = 0, au20_on = 0, consistent = 0;
+  double threshold_min = 1e9, threshold_max = -1e9;
+};
+
+// faceover-track over the first `frames` frames of cap12 from `profile`: how often AU20
+// is on, the thresholds it used, and on how many rows the state is width >= threshold.
+Track run_track(const QString& profile, const QString& csv, int frames) {
+  QProcess track;
+  track.start(QString::fromStdString(studio_test::bin("faceover-track")),
+              {"--input", studio_test::cap12(), "--profile", profile, "--csv", csv, "--max-frames", QString::number(frames)});
+  Track t;
+  if (!track.waitForFinished(240000) || track.exitCode() != 0) return t;
+  QFile f(csv);
+  if (!f.open(QIODevice::ReadOnly)) return t;
+  const QStringList lines = QString::fromUtf8(f.readAll()).split('\n', Qt::SkipEmptyParts);
+  const QStringList header = lines.value(0).split(',');
+  const auto col = [&](const char* n) { return static_cast<int>(header.indexOf(n)); };
+  for (int i = 1; i < lines.size(); ++i) {
+    const QStringList c = lines[i].split(',');
+    if (c.value(col("found")) != "1") continue;
+    ++t.found;
+    const double width = c.value(col("mouth_width")).toDouble(), thr = c.value(col("au20_threshold")).toDouble();
+    const bool on = c.value(col("au20")) == "1";
+    t.au20_on += on;
+    t.consistent += on == (width >= thr);
+    t.threshold_min = std::min(t.threshold_min, thr);
+    t.threshold_max = std::max(t.threshold_max, thr);
+  }
+  return t;
+}
+
+}  // namespace
+
+// AU20's threshold set in the app is saved in the profile and is what the tracker (here
+// faceover-track --profile) decides AU20 by: the state changes with it.
+void CalibrationPageTest::mouthThresholdWrittenByTheAppChangesTheTrackersAuState() {
+  const QString dir = studio_test::scratch("calibration_mouth");
+  TrackingSession session;
+  CalibrationPage page(&session);
+  std::vector<double> widths;
+  connect(&session, &TrackingSession::report, this, [&](const SessionReport& r) {
+    // AU20's score is the mouth width (0 where no mouth opening was found).
+    if (r.found && r.calibrated && r.aus[6].score > 0) widths.push_back(r.aus[6].score);
+  });
+  page.open_camera("file:" + studio_test::cap12(), /*pace=*/true);
+  QTRY_VERIFY_WITH_TIMEOUT(page.last_report().calibrated && page.last_report().mouth_aus.valid(), 60000);
+  QVERIFY(page.save_profile(dir + "/plain.json"));
+  const double plain_threshold = page.last_report().mouth_aus.stretch_width;
+  QTRY_VERIFY_WITH_TIMEOUT(widths.size() > 60, 60000);
+  // The operator lowers AU20's threshold to the median width of the openings seen so far.
+  std::vector<double> sorted = widths;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+  const double threshold = std::round(sorted[sorted.size() / 2] * 1000) / 1000;
+  QVERIFY2(threshold > 0 && threshold < plain_threshold, qPrintable(QString("median width %1, default %2").arg(threshold).arg(plain_threshold)));
+  page.apply_mouth_threshold(20, threshold);
+  QTRY_VERIFY2_WITH_TIMEOUT(page.last_report().mouth_aus.stretch_width == threshold &&
+                                page.last_report().aus[6].threshold == threshold,
+                            qPrintable(QString("status '%1', profile %2, tracker %3, wanted %4")
+                                           .arg(page.last_report().status)
+                                           .arg(page.last_report().mouth_aus.stretch_width)
+                                           .arg(page.last_report().aus[6].threshold)
+                                           .arg(threshold)),
+                            20000);
+  QVERIFY(page.save_profile(dir + "/edited.json"));
+  page.close_camera();
+  const auto j = nlohmann::json::parse(studio_test::read_file((dir + "/edited.json").toStdString()));
+  QCOMPARE(j.at("version").get<int>(), faceover::tracker::kProfileVersion);
+  QCOMPARE(j.at("mouth_aus").at("au20_stretch_width").get<double>(), threshold);
+
+  const Track plain = run_track(dir + "/plain.json", dir + "/plain.csv", 300);
+  const Track edited = run_track(dir + "/edited.json", dir + "/edited.csv", 300);
+  qInfo("AU20 on: %d of %d frames with the default %.3f, %d of %d with the app's %.3f", plain.au20_on, plain.found,
+        plain_threshold, edited.au20_on, edited.found, threshold);
+  QVERIFY(plain.found > 200 && edited.found > 200);
+  QCOMPARE(plain.threshold_min, plain_threshold);
+  QCOMPARE(edited.threshold_min, threshold);
+  QCOMPARE(edited.threshold_max, threshold);
+  QCOMPARE(edited.consistent, edited.found);
+  // About half the frames with an opening (a third or so of all) are at least its median
+  // width: far more than at the default threshold.
+  QVERIFY2(edited.au20_on > plain.au20_on + edited.found / 10,
+           qPrintable(QString("AU20 on %1 (app) vs %2 (default)").arg(edited.au20_on).arg(plain.au20_on)));
 }
 
 QTEST_MAIN(CalibrationPageTest)

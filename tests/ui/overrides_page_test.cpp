@@ -71,6 +71,7 @@ class OverridesPageTest : public QObject {
  private slots:
   void muteAu26WrittenByTheAppSilencesOpenJawInThePlugin();
   void firDelayShownBesideTheSetting();
+  void profileAndOverridesAreOneWriteAFailedOverrideStepKeepsTheOldFile();
 };
 
 void OverridesPageTest::muteAu26WrittenByTheAppSilencesOpenJawInThePlugin() {
@@ -144,6 +145,38 @@ void OverridesPageTest::firDelayShownBesideTheSetting() {
   QVERIFY(!page.save_to_profile(dir + "/broken.json"));
   QVERIFY2(page.last_message().contains("broken.json"), qPrintable(page.last_message()));
   QCOMPARE(studio_test::read_file((dir + "/broken.json").toStdString()), std::string("{ not json"));
+}
+
+// The profile and its overrides are one atomic write: when the overrides step fails
+// (overrides that would not load), nothing is written, and the file on disk stays the
+// old profile with the old overrides, byte for byte, still loading.
+void OverridesPageTest::profileAndOverridesAreOneWriteAFailedOverrideStepKeepsTheOldFile() {
+  MainWindow w;
+  w.calibration()->open_camera("file:" + studio_test::cap12(), false);
+  QTRY_VERIFY_WITH_TIMEOUT(w.calibration()->last_report().calibrated, 60000);
+  w.calibration()->close_camera();
+  const QString dir = studio_test::scratch("overrides_one_write");
+  const QString path = dir + "/actor.json";
+  w.overrides()->set_muted(26, true);
+  QVERIFY(w.calibration()->save_profile(path));
+  const std::string saved = studio_test::read_file(path.toStdString());
+  const auto j = nlohmann::json::parse(saved);
+  QVERIFY(j.contains("templates") && j.contains("au_overrides"));
+  QVERIFY(j.at("au_overrides").at("aus").at("26").at("mute").get<bool>());
+
+  // The next save's overrides step fails: a gain the loader refuses.
+  auto bad = w.session()->overrides();
+  bad.for_au(26).mute = false;
+  bad.for_au(4).gain = -2;
+  w.session()->set_overrides(bad);
+  QVERIFY(!w.calibration()->save_profile(path));
+  QVERIFY2(w.calibration()->last_message().contains("actor.json") && w.calibration()->last_message().contains("gain"),
+           qPrintable(w.calibration()->last_message()));
+  QCOMPARE(studio_test::read_file(path.toStdString()), saved);
+  QVERIFY(faceover::anim::load_au_overrides(path.toStdString()).for_au(26).mute);
+  (void)faceover::tracker::ActorProfile::load(path.toStdString());
+  // No temporary left beside it either.
+  QCOMPARE(QDir(dir).entryList(QDir::Files | QDir::Hidden).filter(".tmp").size(), 0);
 }
 
 QTEST_MAIN(OverridesPageTest)

@@ -214,7 +214,7 @@ void BuildPage::on_done(bool ok, bool cancelled, const QString& message) {
   }
   try {
     const auto pkg = faceover::model::load_package(staging_->path().toStdString());
-    preview_->set_head(pkg.head, pkg.info.texture_colour_space);
+    preview_->set_avatar(pkg);
   } catch (const std::exception& e) {
     tell(QString("the built package does not load: %1").arg(e.what()), true);
     emit build_finished(false);

@@ -21,6 +21,7 @@ namespace {
 
 // profile.h's detector order and the FACS numbers they detect.
 constexpr int kDetectorFacs[faceover::tracker::kWrinkleDetectorCount] = {2, 4, 9, 12, 6};
+constexpr int kMouthFacs[3] = {16, 20, 26};
 
 QDoubleSpinBox* spin(QWidget* parent, double lo, double hi, int decimals) {
   auto* s = new QDoubleSpinBox(parent);
@@ -73,7 +74,7 @@ CalibrationPage::CalibrationPage(TrackingSession* session, QWidget* parent) : QW
     col += 4;
   }
 
-  auto* detectors = new QGroupBox("Wrinkle detectors: threshold t and constant c (saved in the profile)", this);
+  auto* detectors = new QGroupBox("Thresholds (saved in the profile): wrinkle detectors' t and c, mouth AUs, skin", this);
   auto* dl = new QGridLayout(detectors);
   for (size_t i = 0; i < faceover::tracker::kWrinkleDetectorCount; ++i) {
     thresholds_[i] = spin(detectors, 0.0001, 1000, 4);
@@ -90,12 +91,26 @@ CalibrationPage::CalibrationPage(TrackingSession* session, QWidget* parent) : QW
     dl->addWidget(cs_[i], static_cast<int>(i), 4);
     dl->addWidget(apply, static_cast<int>(i), 5);
   }
+  // The mouth AUs: one threshold each, in the units their plots show (eye separations;
+  // AU16's is the opening's height/width).
+  const char* mouth_labels[] = {"AU16 pucker: height/width ≥", "AU20 stretch: width ≥ (ES)", "AU26 jaw drop: height ≥ (ES)"};
+  for (size_t i = 0; i < mouth_.size(); ++i) {
+    mouth_[i] = spin(detectors, 0.001, 10, 3);
+    auto* apply = new QPushButton("Apply", detectors);
+    const int facs = kMouthFacs[i];
+    const size_t k = i;
+    connect(apply, &QPushButton::clicked, this, [this, facs, k] { apply_mouth_threshold(facs, mouth_[k]->value()); });
+    const int row = static_cast<int>(faceover::tracker::kWrinkleDetectorCount + i);
+    dl->addWidget(new QLabel(mouth_labels[i], detectors), row, 0, 1, 2);
+    dl->addWidget(mouth_[i], row, 2, 1, 3);
+    dl->addWidget(apply, row, 5);
+  }
   skin_ = spin(detectors, 0.1, 255, 2);
   auto* skin_apply = new QPushButton("Apply", detectors);
   connect(skin_apply, &QPushButton::clicked, this, [this] { apply_skin_tolerance(skin_->value()); });
-  dl->addWidget(new QLabel("Skin tolerance (Y'CbCr distance)", detectors), 5, 0, 1, 2);
-  dl->addWidget(skin_, 5, 2, 1, 3);
-  dl->addWidget(skin_apply, 5, 5);
+  dl->addWidget(new QLabel("Skin tolerance (Y'CbCr distance)", detectors), 8, 0, 1, 2);
+  dl->addWidget(skin_, 8, 2, 1, 3);
+  dl->addWidget(skin_apply, 8, 5);
 
   auto* plots = new QGroupBox("AU score (solid) against threshold (dashed)", this);
   auto* pl = new QGridLayout(plots);
@@ -169,6 +184,13 @@ void CalibrationPage::apply_detector(int index, double threshold, double c) {
   tell(QString("AU%1: threshold %2, c %3").arg(kDetectorFacs[index]).arg(threshold).arg(c), false);
 }
 
+void CalibrationPage::apply_mouth_threshold(int facs, double threshold) {
+  for (size_t i = 0; i < mouth_.size(); ++i)
+    if (kMouthFacs[i] == facs) mouth_[i]->setValue(threshold);
+  session_->set_mouth_threshold(facs, threshold);
+  tell(QString("AU%1: threshold %2").arg(facs).arg(threshold), false);
+}
+
 void CalibrationPage::apply_skin_tolerance(double max_distance) {
   skin_->setValue(max_distance);
   session_->set_skin_tolerance(max_distance);
@@ -213,6 +235,9 @@ void CalibrationPage::on_report(const SessionReport& r) {
       cs_[i]->setValue(r.detectors[i].c);
     }
     skin_->setValue(r.skin_tolerance);
+    mouth_[0]->setValue(r.mouth_aus.pucker_min_aspect);
+    mouth_[1]->setValue(r.mouth_aus.stretch_width);
+    mouth_[2]->setValue(r.mouth.open_height);
     edits_loaded_ = true;
   }
 }

@@ -63,7 +63,7 @@ MonitorPage::MonitorPage(TrackingSession* session, QWidget* parent) : QWidget(pa
   auto* v = new QVBoxLayout(this);
   v->addLayout(body, 1);
   v->addWidget(message_);
-  connect(session_, &TrackingSession::report, this, &MonitorPage::on_report);
+  connect(session_, &TrackingSession::report, this, &MonitorPage::show_report);
   connect(preview_, &AvatarPreview::error, this, [this](const QString& m) {
     last_message_ = m;
     message_->setText(m);
@@ -75,7 +75,7 @@ MonitorPage::MonitorPage(TrackingSession* session, QWidget* parent) : QWidget(pa
 bool MonitorPage::load_avatar(const QString& dir) {
   try {
     const auto pkg = faceover::model::load_package(dir.toStdString());
-    preview_->set_head(pkg.head, pkg.info.texture_colour_space);
+    preview_->set_avatar(pkg);
   } catch (const std::exception& e) {
     last_message_ = QString("avatar not loaded: %1").arg(e.what());
     show_operator_message(this, message_, "monitor", last_message_, true);
@@ -89,7 +89,7 @@ bool MonitorPage::load_avatar(const QString& dir) {
 
 QString MonitorPage::readout_text() const { return readout_->text(); }
 
-void MonitorPage::on_report(const SessionReport& r) {
+void MonitorPage::show_report(const SessionReport& r) {
   ++reports_;
   feed_->set_image(r.feedback);
   gauges_[0]->set_value(r.yaw_rad);
@@ -100,8 +100,8 @@ void MonitorPage::on_report(const SessionReport& r) {
     for (const auto& a : r.aus)
       if (a.facs == faceover::anim::kTrackedAus[i]) aus_->push(static_cast<int>(i), a.output);
   }
-  for (size_t i = 0; i < kPlottedFaps.size(); ++i) faps_->push(static_cast<int>(i), r.fap[static_cast<size_t>(kPlottedFaps[i] - 1)]);
-  for (int n = 48; n <= 50; ++n) pose_faps_->push(n - 48, r.fap[static_cast<size_t>(n - 1)]);
+  for (size_t i = 0; i < kPlottedFaps.size(); ++i) faps_->push(static_cast<int>(i), r.frame.fap[static_cast<size_t>(kPlottedFaps[i] - 1)]);
+  for (int n = 48; n <= 50; ++n) pose_faps_->push(n - 48, r.frame.fap[static_cast<size_t>(n - 1)]);
   const QString age = r.capture_age_ms >= 0 ? QString("%1 ms").arg(r.capture_age_ms, 0, 'f', 1) : QString("n/a (file)");
   readout_->setText(QString("TC %1   %2   conf %3\n"
                             "dropped %4   latency: chain %5 fr (%6 ms), tracking %7 ms, capture→now %8   %9 fps")
@@ -113,7 +113,7 @@ void MonitorPage::on_report(const SessionReport& r) {
                         .arg(r.processing_ms, 0, 'f', 1)
                         .arg(age)
                         .arg(r.fps, 0, 'f', 2));
-  if (preview_->has_head()) preview_->set_pose(r.yaw_rad, r.pitch_rad, r.roll_rad);
+  preview_->set_face(r.frame);
 }
 
 }  // namespace faceover::studio

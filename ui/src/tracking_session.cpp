@@ -3,6 +3,7 @@
 #include <QMetaObject>
 #include <QPointer>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -297,7 +298,7 @@ void TrackingSession::open(const QString& spec, bool pace) {
         r.aus[i] = {facs, obs.aus[i].score, obs.aus[i].threshold, obs.aus[i].state, obs.aus[i].activation,
                     idx ? f.au[static_cast<std::size_t>(*idx)] : 0.0f};
       }
-      for (std::size_t n = 0; n < r.fap.size(); ++n) r.fap[n] = f.fap[n];
+      r.frame = f;
       r.timecode = QString::fromStdString(tc.to_string());
       r.latency_frames = f.latency_frames;
       r.processing_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -313,6 +314,8 @@ void TrackingSession::open(const QString& spec, bool pace) {
         r.right_template = grey_to_qimage(p.templates.right);
         r.skin_tolerance = p.skin.ready() ? p.skin.max_distance() : 0;
         r.detectors = p.detectors;
+        if (p.mouth_aus) r.mouth_aus = *p.mouth_aus;
+        r.mouth = p.mouth;
       }
       bool post_now = false;
       {
@@ -406,6 +409,38 @@ void TrackingSession::set_skin_tolerance(double max_distance) {
   });
 }
 
+void TrackingSession::set_mouth_threshold(int facs, double threshold) {
+  post([facs, threshold](Worker& w) {
+    w.edit_profile([&](faceover::tracker::ActorProfile& p, std::string& why) {
+      if (!(threshold > 0)) {
+        why = "a mouth threshold must be > 0";
+        return false;
+      }
+      if (facs == 26) {
+        if (!p.mouth.valid()) {
+          why = "the mouth is not calibrated yet";
+          return false;
+        }
+        const double gap = p.mouth.open_height - p.mouth.close_height;
+        p.mouth.open_height = threshold;
+        p.mouth.close_height = std::max(threshold - gap, threshold * 0.5);
+        return true;
+      }
+      if (!p.mouth_aus) {
+        why = "the mouth thresholds are not known yet";
+        return false;
+      }
+      if (facs == 16) p.mouth_aus->pucker_min_aspect = threshold;
+      else if (facs == 20) p.mouth_aus->stretch_width = threshold;
+      else {
+        why = "AU" + std::to_string(facs) + " has no mouth threshold (16, 20, 26)";
+        return false;
+      }
+      return true;
+    });
+  });
+}
+
 void TrackingSession::set_overrides(const faceover::anim::AuOverrides& overrides) {
   const bool fir_changed = [&] {
     if (overrides.max_latency_frames != overrides_.max_latency_frames) return true;
@@ -459,8 +494,13 @@ bool TrackingSession::save_profile(const QString& path, QString* error) {
     return false;
   }
   try {
-    p->save(path.toStdString());
-    faceover::anim::save_au_overrides(path.toStdString(), overrides_);
+    // One write: the overrides go in as a key the tracker keeps, so the profile and its
+    // overrides are saved together or not at all (overrides that would not load are
+    // refused before anything is written).
+    faceover::tracker::ActorProfile whole = *p;
+    whole.unknown_keys_json = faceover::anim::profile_json_with_au_overrides(p->unknown_keys_json, overrides_,
+                                                                             "actor profile " + path.toStdString());
+    whole.save(path.toStdString());
   } catch (const std::exception& e) {
     if (error) *error = QString("profile not saved: %1").arg(e.what());
     return false;

@@ -168,10 +168,17 @@ std::string au_overrides_to_json(const AuOverrides& overrides) {
   return o.dump(2);
 }
 
-void save_au_overrides(const fs::path& profile, const AuOverrides& overrides) {
-  json j = parse_object(read_text(profile), profile.string());
+std::string profile_json_with_au_overrides(const std::string& profile_json, const AuOverrides& overrides,
+                                           const std::string& source) {
+  json j = profile_json.empty() ? json::object() : parse_object(profile_json, source);
   j[kAuOverridesKey] = json::parse(au_overrides_to_json(overrides));
-  write_file_atomic(profile, j.dump(2) + "\n");
+  std::string text = j.dump(2) + "\n";
+  (void)au_overrides_from_profile_json(text, source);
+  return text;
+}
+
+void save_au_overrides(const fs::path& profile, const AuOverrides& overrides) {
+  write_file_atomic(profile, profile_json_with_au_overrides(read_text(profile), overrides, profile.string()));
 }
 
 }  // namespace faceover::anim

@@ -173,6 +173,25 @@ TEST(AuOverrides, BadFieldsNameTheField) {
   EXPECT_EQ(err(R"({"version": 1})"), "");
 }
 
+TEST(AuOverrides, MergedIntoProfileKeysOrRefusedBeforeAnythingIsWritten) {
+  AuOverrides o;
+  o.for_au(26).mute = true;
+  // Into the keys a profile keeps (what faceover-studio hands ActorProfile::save).
+  const std::string merged = profile_json_with_au_overrides(R"({"future_key": 3, "au_overrides": {"version": 1}})", o, "a.json");
+  const auto j = nlohmann::json::parse(merged);
+  EXPECT_EQ(j.at("future_key"), 3);
+  EXPECT_EQ(au_overrides_from_profile_json(merged, "a.json"), o);
+  EXPECT_EQ(au_overrides_from_profile_json(profile_json_with_au_overrides("", o, "a.json"), "a.json"), o);
+  // Overrides that would not load are refused with the field, not returned.
+  AuOverrides bad;
+  bad.for_au(4).gain = -2;
+  const std::string e = error_of([&] { (void)profile_json_with_au_overrides("{}", bad, "a.json"); });
+  EXPECT_NE(e.find("a.json"), std::string::npos) << e;
+  EXPECT_NE(e.find("au_overrides.aus.4.gain must be >= 0"), std::string::npos) << e;
+  EXPECT_NE(error_of([&] { (void)profile_json_with_au_overrides("[1]", o, "a.json"); }).find("not a JSON object"),
+            std::string::npos);
+}
+
 TEST(AuOverrides, ChainMutesAndReshapesLiveFromTheNextTick) {
   ChainConfig c;
   c.secondary.blink_enabled = false;

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "faceover/support/error.h"
+#include "faceover/tracker/tracker.h"
 
 namespace faceover::tracker {
 namespace {
@@ -133,6 +134,40 @@ TEST(ActorProfile, CalibrationRoundTripsAndUnknownKeysAreKept) {
   EXPECT_NE(saved.find(R"("gain": 1.5)"), std::string::npos) << saved;
   EXPECT_NE(saved.find(R"("studio")"), std::string::npos) << saved;
   EXPECT_DOUBLE_EQ(ActorProfile::load(dir / "a.json").mouth.open_height, 0.08);
+  fs::remove_all(dir);
+}
+
+TEST(ActorProfile, MouthAuThresholdsRoundTripAndVersion2StillLoads) {
+  const fs::path dir = temp_dir("mouth_aus");
+  ActorProfile p = sample_profile();
+  p.mouth_aus = MouthAuThresholds{0.61, 0.4, 0.09, 0.7};
+  p.save(dir / "a.json");
+  const ActorProfile q = ActorProfile::load(dir / "a.json");
+  ASSERT_TRUE(q.mouth_aus.has_value());
+  EXPECT_DOUBLE_EQ(q.mouth_aus->stretch_width, 0.61);
+  EXPECT_DOUBLE_EQ(q.mouth_aus->pucker_max_width, 0.4);
+  EXPECT_DOUBLE_EQ(q.mouth_aus->pucker_min_height, 0.09);
+  EXPECT_DOUBLE_EQ(q.mouth_aus->pucker_min_aspect, 0.7);
+  // The tracker honours them (and reports them back in its profile).
+  const FaceTracker tracker({}, q);
+  EXPECT_DOUBLE_EQ(tracker.config().mouth.stretch_width, 0.61);
+  EXPECT_DOUBLE_EQ(tracker.config().mouth.pucker_min_aspect, 0.7);
+  ASSERT_TRUE(tracker.profile().mouth_aus.has_value());
+  EXPECT_DOUBLE_EQ(tracker.profile().mouth_aus->pucker_min_height, 0.09);
+  // A version-2 file (written before the thresholds were stored) loads without them, and
+  // the tracker's configuration applies.
+  const std::string templates = R"("templates": {"left": "a.left_eye.png", "right": "a.right_eye.png", "eye_separation_px": 40})";
+  write(dir / "v2.json", R"({"format": "faceover.actor_profile", "version": 2, )" + templates + "}");
+  const ActorProfile old = ActorProfile::load(dir / "v2.json");
+  EXPECT_FALSE(old.mouth_aus.has_value());
+  EXPECT_DOUBLE_EQ(FaceTracker({}, old).config().mouth.stretch_width, TrackerConfig{}.mouth.stretch_width);
+  // Damaged thresholds are refused with the field.
+  write(dir / "bad.json", R"({"format": "faceover.actor_profile", "version": 3, )" + templates +
+                              R"(, "mouth_aus": {"au20_stretch_width": 0.6}})");
+  EXPECT_NE(error_of(dir / "bad.json").find("mouth_aus.au16_pucker_max_width"), std::string::npos) << error_of(dir / "bad.json");
+  write(dir / "neg.json", R"({"format": "faceover.actor_profile", "version": 3, )" + templates +
+                              R"(, "mouth_aus": {"au20_stretch_width": -1, "au16_pucker_max_width": 0.4, "au16_pucker_min_height": 0.1, "au16_pucker_min_aspect": 0.5}})");
+  EXPECT_NE(error_of(dir / "neg.json").find("mouth_aus"), std::string::npos) << error_of(dir / "neg.json");
   fs::remove_all(dir);
 }
 

@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 
 constexpr int kFacsOfDetector[kWrinkleDetectorCount] = {2, 4, 9, 12, 6};
 // The top-level keys this tracker reads and writes; every other key is the caller's.
-const std::set<std::string> kOwnedKeys{"format", "version", "templates", "neutral", "skin", "detectors", "point_pose", "mouth"};
+const std::set<std::string> kOwnedKeys{"format", "version", "templates", "neutral", "skin", "detectors", "point_pose", "mouth", "mouth_aus"};
 
 [[noreturn]] void fail(const fs::path& p, const std::string& what) {
   throw faceover::Error("actor profile " + p.string() + ": " + what);
@@ -61,9 +61,9 @@ ActorProfile ActorProfile::load(const fs::path& path) {
   const int version = get<int>(j, "version", path, "");
   if (version == 1)
     fail(path, "version 1 was written by an older tracker (no nose template, no mouth calibration); calibrate the actor again");
-  if (version != kProfileVersion)
-    fail(path, "unsupported 'version' " + std::to_string(version) + " (this tracker reads version " +
-                   std::to_string(kProfileVersion) + ")");
+  if (version < kOldestProfileVersion || version > kProfileVersion)
+    fail(path, "unsupported 'version' " + std::to_string(version) + " (this tracker reads versions " +
+                   std::to_string(kOldestProfileVersion) + " to " + std::to_string(kProfileVersion) + ")");
   ActorProfile p;
   const json& t = j.contains("templates") ? j["templates"] : json();
   const fs::path dir = path.parent_path();
@@ -111,6 +111,16 @@ ActorProfile ActorProfile::load(const fs::path& path) {
     p.mouth.open_height = get<double>(m, "open_height", path, "mouth.");
     p.mouth.close_height = get<double>(m, "close_height", path, "mouth.");
     if (!p.mouth.valid()) fail(path, "fields 'mouth.open_height'/'mouth.close_height' must be > 0 with close <= open");
+  }
+  if (version >= 3 && j.contains("mouth_aus")) {
+    const json& m = j["mouth_aus"];
+    MouthAuThresholds t;
+    t.stretch_width = get<double>(m, "au20_stretch_width", path, "mouth_aus.");
+    t.pucker_max_width = get<double>(m, "au16_pucker_max_width", path, "mouth_aus.");
+    t.pucker_min_height = get<double>(m, "au16_pucker_min_height", path, "mouth_aus.");
+    t.pucker_min_aspect = get<double>(m, "au16_pucker_min_aspect", path, "mouth_aus.");
+    if (!t.valid()) fail(path, "fields 'mouth_aus.*' must all be > 0");
+    p.mouth_aus = t;
   }
   json unknown = json::object();
   for (auto it = j.begin(); it != j.end(); ++it)
@@ -166,6 +176,11 @@ void ActorProfile::save(const fs::path& path) const {
     j["mouth"] = {{"neutral_height", mouth.neutral_height},
                   {"open_height", mouth.open_height},
                   {"close_height", mouth.close_height}};
+  if (mouth_aus && mouth_aus->valid())
+    j["mouth_aus"] = {{"au20_stretch_width", mouth_aus->stretch_width},
+                      {"au16_pucker_max_width", mouth_aus->pucker_max_width},
+                      {"au16_pucker_min_height", mouth_aus->pucker_min_height},
+                      {"au16_pucker_min_aspect", mouth_aus->pucker_min_aspect}};
   j["templates"] = {{"left", left_name}, {"right", right_name}, {"eye_separation_px", templates.eye_separation_px}};
   if (neutral.valid())
     j["neutral"] = {{"head_width_px", neutral.head_width_px},

@@ -95,6 +95,14 @@ FaceTracker::FaceTracker(TrackerConfig config, std::optional<ActorProfile> profi
       mouth_cal_ = profile->mouth;
       au26_ = Hysteresis(mouth_cal_.open_height, mouth_cal_.close_height);
     }
+    // The actor's AU16/AU20 thresholds replace the configured ones (a version-2 profile
+    // has none).
+    if (profile->mouth_aus && profile->mouth_aus->valid()) {
+      config_.mouth.stretch_width = profile->mouth_aus->stretch_width;
+      config_.mouth.pucker_max_width = profile->mouth_aus->pucker_max_width;
+      config_.mouth.pucker_min_height = profile->mouth_aus->pucker_min_height;
+      config_.mouth.pucker_min_aspect = profile->mouth_aus->pucker_min_aspect;
+    }
   }
 }
 
@@ -109,6 +117,8 @@ ActorProfile FaceTracker::profile() const {
     p.point_neutral = point_pose_.neutral();
   }
   p.mouth = mouth_cal_;
+  p.mouth_aus = MouthAuThresholds{config_.mouth.stretch_width, config_.mouth.pucker_max_width,
+                                  config_.mouth.pucker_min_height, config_.mouth.pucker_min_aspect};
   for (std::size_t i = 0; i < kWrinkleDetectorCount; ++i) p.detectors[i] = {wrinkles_[i].threshold(), wrinkles_[i].c()};
   return p;
 }

@@ -2,7 +2,7 @@
 // camera (any capture spec), shows the live feed with the tracker's feedback, captures
 // the neutral frame, shows the eye templates with nudge buttons to move them, plots each
 // AU's score against its threshold, lets the operator set the wrinkle detectors'
-// thresholds and the skin tolerance, and loads/saves the actor profile (the file the
+// thresholds, the mouth AUs' (16, 20, 26) thresholds and the skin tolerance, and loads/saves the actor profile (the file the
 // plugin's `profile` parameter and `faceover-track --profile` take).
 //
 // Threading: GUI thread; the camera and tracker run in TrackingSession's worker.
@@ -36,6 +36,8 @@ class CalibrationPage : public QWidget {
   /// Applies the spin boxes' thresholds/c of detector `index` (0..4, profile.h order).
   void apply_detector(int index, double threshold, double c);
   void apply_skin_tolerance(double max_distance);
+  /// The mouth AUs' thresholds (facs 16, 20 or 26; TrackingSession::set_mouth_threshold).
+  void apply_mouth_threshold(int facs, double threshold);
   bool load_profile(const QString& path);
   bool save_profile(const QString& path);
 
@@ -63,6 +65,7 @@ class CalibrationPage : public QWidget {
   std::array<QDoubleSpinBox*, faceover::tracker::kWrinkleDetectorCount> thresholds_{};
   std::array<QDoubleSpinBox*, faceover::tracker::kWrinkleDetectorCount> cs_{};
   QDoubleSpinBox* skin_ = nullptr;
+  std::array<QDoubleSpinBox*, 3> mouth_{};  ///< AU16, AU20, AU26 (kMouthFacs)
   bool edits_loaded_ = false;
   SessionReport last_;
   QString last_message_;

@@ -2,7 +2,7 @@
 // tracker's feedback (eyes, head sides, regions, mouth outline, an icon per active AU,
 // confidence), yaw/pitch/roll gauges, scrolling plots of the chain's AU outputs and of
 // selected FAPs, the dropped-frame / latency / timecode read-outs, and the avatar
-// preview turned by the chain's head pose.
+// preview posed by the chain's FAPs (puppet::Deformer + render, as the plugin draws it).
 //
 // It shows the TrackingSession the calibration screen opened (one camera, one tracker).
 // The avatar comes from a package (load_avatar(), or the one the build screen saved).
@@ -39,11 +39,13 @@ class MonitorPage : public QWidget {
   /// The FAPs plotted: 3 open_jaw, 5 raise_b_midlip, 6 stretch_l_cornerlip, 53 stretch_l_cornerlip_o.
   static constexpr std::array<int, 4> kPlottedFaps = {3, 5, 6, 53};
 
+ /// Shows one session report (the session's report signal is connected to it).
+  void show_report(const SessionReport& r);
+
  signals:
   void status(const QString& message);
 
  private:
-  void on_report(const SessionReport& r);
 
   TrackingSession* session_;
   ImageView* feed_ = nullptr;

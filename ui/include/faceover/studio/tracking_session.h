@@ -31,6 +31,7 @@
 #include <optional>
 
 #include "faceover/anim/au_overrides.h"
+#include "faceover/anim/fap_frame.h"
 #include "faceover/tracker/profile.h"
 #include "faceover/tracker/tracker.h"
 
@@ -54,7 +55,7 @@ struct SessionReport {
   float confidence = 0;
   double yaw_rad = 0, pitch_rad = 0, roll_rad = 0;  ///< the chain's (filtered) pose, MPEG-4 signs
   std::array<AuSample, faceover::tracker::kActionUnitCount> aus{};
-  std::array<float, 68> fap{};     ///< the chain's FAPs (FAP n at [n-1])
+  faceover::anim::FapFrame frame;  ///< the chain's tick: FAPs (FAP n at frame.fap[n-1]), extended set, pose
   QString timecode;                ///< the chain tick's timecode
   uint32_t latency_frames = 0;     ///< the chain's FIR delay
   double processing_ms = 0;        ///< capture read to report, this frame
@@ -65,6 +66,8 @@ struct SessionReport {
   QImage left_template, right_template;  ///< the current eye templates (grey)
   double skin_tolerance = 0;       ///< SkinModel::max_distance (0 before calibration)
   std::array<faceover::tracker::DetectorState, faceover::tracker::kWrinkleDetectorCount> detectors{};
+  faceover::tracker::MouthAuThresholds mouth_aus;  ///< AU16/AU20 thresholds in force
+  faceover::tracker::MouthCalibration mouth;       ///< AU26's open/close heights
 };
 
 class TrackingSession : public QObject {
@@ -89,13 +92,19 @@ class TrackingSession : public QObject {
   /// Detector i (AU 2, 4, 9, 12, 6 as profile.h orders them): threshold t and constant c.
   void set_detector(int index, double threshold, double c);
   void set_skin_tolerance(double max_distance);
+  /// The mouth AUs' thresholds, saved in the profile (profile.h MouthAuThresholds and
+  /// MouthCalibration), in eye separations: AU16 the pucker's height/width ratio, AU20
+  /// the stretched width, AU26 the open height (its close height keeps its hysteresis
+  /// gap below it). Other AUs are refused with a note.
+  void set_mouth_threshold(int facs, double threshold);
   void set_overrides(const faceover::anim::AuOverrides& overrides);
   [[nodiscard]] const faceover::anim::AuOverrides& overrides() const { return overrides_; }
 
   /// Checks and loads an actor profile (its AU overrides too); the tracker restarts from
   /// it. False with the reason for a damaged or other-version profile.
   bool load_profile(const QString& path, QString* error);
-  /// Saves the profile learnt so far with the current AU overrides (atomically).
+  /// Saves the profile learnt so far with the current AU overrides in one atomic write of
+  /// the JSON (after its PNGs): a failure leaves the old file, profile and overrides, whole.
   bool save_profile(const QString& path, QString* error);
   /// The newest profile the worker published (nullopt before calibration).
   [[nodiscard]] std::optional<faceover::tracker::ActorProfile> profile() const;

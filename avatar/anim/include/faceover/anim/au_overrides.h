@@ -81,6 +81,14 @@ struct AuOverrides {
 [[nodiscard]] AuOverrides load_au_overrides(const std::filesystem::path& profile);
 /// The JSON text of the "au_overrides" value alone.
 [[nodiscard]] std::string au_overrides_to_json(const AuOverrides& overrides);
+/// `profile_json` (a JSON object's text, such as tracker::ActorProfile::unknown_keys_json;
+/// empty = {}) with its "au_overrides" key replaced by `overrides`, every other key kept.
+/// The result is read back before it is returned, so overrides that would not load
+/// (gain < 0, offset outside -1..1, ...) throw faceover::Error naming `source` and the
+/// field instead of being written. This is how faceover-studio saves a profile and its
+/// overrides in one atomic write (ActorProfile::save writes the kept keys).
+[[nodiscard]] std::string profile_json_with_au_overrides(const std::string& profile_json, const AuOverrides& overrides,
+                                                         const std::string& source);
 /// Replaces the "au_overrides" key of the existing profile `profile`, keeping every other
 /// key as it is, written atomically. The profile must exist and be a JSON object (a
 /// damaged one is refused, not overwritten).

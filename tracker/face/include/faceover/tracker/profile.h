@@ -8,15 +8,18 @@
 // so a reader never sees a JSON that names missing templates.
 // Errors: load() and save() throw faceover::Error naming the file and the field.
 //
-// Versions: `version` is the profile format this tracker writes (kProfileVersion). A
-// profile of another version is refused with the reason (version 1 had no nose template
-// or mouth calibration: calibrate the actor again); so is one whose format, fields or
-// images are damaged. Keys this tracker does not own (e.g. the operator application's
+// Versions: `version` is the profile format this tracker writes (kProfileVersion, 3).
+// Version 2 (before the mouth AU thresholds were stored) still loads: it has no
+// `mouth_aus` and the tracker's configured AU16/AU20 thresholds apply, and it is saved
+// again as version 3. Any other version is refused with the reason (version 1 had no
+// nose template or mouth calibration: calibrate the actor again); so is a profile whose
+// format, fields or images are damaged. Keys this tracker does not own (e.g. the operator application's
 // per-AU overrides) are kept as they were and written back by save().
 #pragma once
 
 #include <array>
 #include <filesystem>
+#include <optional>
 
 #include "faceover/tracker/eyes.h"
 #include "faceover/tracker/pose.h"
@@ -33,8 +36,9 @@ struct DetectorState {
   double c = 0;          ///< the paper's constant c for this detector
 };
 
-/// The profile format version this tracker reads and writes.
-inline constexpr int kProfileVersion = 2;
+/// The profile format version this tracker writes (it also reads kOldestProfileVersion).
+inline constexpr int kProfileVersion = 3;
+inline constexpr int kOldestProfileVersion = 2;
 
 /// Per-actor mouth calibration (issue 12), from the neutral frame: the mouth height seen
 /// with the mouth closed and the AU26 thresholds derived from it (hysteresis: the state
@@ -46,6 +50,19 @@ struct MouthCalibration {
   bool valid() const { return open_height > 0 && close_height > 0 && close_height <= open_height; }
 };
 
+/// The mouth's AU16 and AU20 thresholds for this actor (TrackerConfig::mouth's fields of
+/// the same names, in eye separations), so an operator's edit travels with the actor.
+/// AU26's are MouthCalibration's open/close heights.
+struct MouthAuThresholds {
+  double stretch_width = 0;      ///< AU20 lip stretcher: on at width >= this
+  double pucker_max_width = 0;   ///< AU16 lip pucker: an opening narrower than this,
+  double pucker_min_height = 0;  ///<   at least this tall,
+  double pucker_min_aspect = 0;  ///<   with height / width >= this
+  bool valid() const {
+    return stretch_width > 0 && pucker_max_width > 0 && pucker_min_height > 0 && pucker_min_aspect > 0;
+  }
+};
+
 struct ActorProfile {
   EyeTemplates templates;
   NeutralHead neutral;
@@ -55,6 +72,8 @@ struct ActorProfile {
   cv::Mat nose_template;            ///< CV_8UC1, the point pose's nose (tracker.h), may be empty
   PointPoseNeutral point_neutral;   ///< the neutral frame's eyes and nose for the point pose
   MouthCalibration mouth;
+  /// Empty for a version-2 profile (the tracker's configuration then applies).
+  std::optional<MouthAuThresholds> mouth_aus;
   /// Top-level keys of the file this tracker does not own, as a JSON object's text
   /// ("{}" or empty when none); save() writes them back unchanged.
   std::string unknown_keys_json;
