@@ -115,7 +115,11 @@ struct Pipeline::Impl {
   void run_live() {
     using namespace std::chrono_literals;
     std::unique_ptr<faceover::capture::CaptureThread> capture;
-    faceover::capture::Backoff backoff(200ms, 5000ms);
+    // A camera that cannot be opened yet (absent at create, or failed) is retried at most
+    // 250 ms after each failed attempt; a GigE attempt itself takes ~1 s while the camera
+    // is absent, so one that appears is picked up within ~1.5 s (issue 15: 2 s). The
+    // capture source's own reconnect after a loss uses the same cap (OpenOptions).
+    faceover::capture::Backoff backoff(100ms, 250ms);
     const std::string spec = live_camera_spec(settings.camera);
     while (!stop) {
       if (!capture) {

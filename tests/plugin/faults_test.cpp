@@ -33,9 +33,15 @@ namespace {
 
 std::mutex g_log_mutex;
 std::vector<std::string> g_log;
+const auto g_log_epoch = std::chrono::steady_clock::now();
+// Each line carries the seconds since the test binary started, so a slow reconnect's
+// log reads as a time line.
 void log_cb(VspHostContext, uint32_t, const char* msg) {
+  char stamp[32];
+  std::snprintf(stamp, sizeof stamp, "[%8.3f] ",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - g_log_epoch).count());
   std::lock_guard<std::mutex> lock(g_log_mutex);
-  g_log.emplace_back(msg);
+  g_log.emplace_back(std::string(stamp) + msg);
 }
 size_t count_logged(const std::string& s) {
   std::lock_guard<std::mutex> lock(g_log_mutex);
@@ -235,43 +241,80 @@ TEST_F(PluginFaultsGige, LostCameraTakesTheFeedbackPictureOffTheAir) {
 // Issue 15 (faults): the camera killed and restarted 20 times mid-stream. The host
 // ticks every time (no tick fails, none waits on the camera), each loss and each
 // return is logged exactly once, and frames flow again within 2 s of the camera
-// process being back on the network (its own start-up included).
-// DISABLED (known failure, issue 15 open): every loss and return is logged once and
-// counted, but the slowest return took 10.05 s against the 2 s bound (the back-off grows
-// to 2 s and each reopen includes GigE discovery), and the test takes about 3 minutes.
-// The logging and counting it checks are also covered, enabled, by
-// PluginFaultsGige.LossAndReconnectAreLoggedOnceEachAndCounted (one cycle). Re-enable this
-// once the reopen path meets 2 s (issue 15, closing note). Run it with
-// --gtest_also_run_disabled_tests.
-TEST_F(PluginFaultsGige, DISABLED_KilledAndRestartedTwentyTimesEachLossAndReturnLoggedOnce) {
+// process being back on the network (its own start-up included). "Frames flow" is
+// what the operator sees: the feedback layer shows a fresh camera picture again (it
+// shows one only while the camera streams and the picture is under 0.5 s old). The
+// record's source_sequence is no such signal: it is the frame behind the chain's face,
+// and the fake camera shows no face.
+// Measured (docs/reliability.md): each return ~1.2 s; it was 10 s here only because
+// this test waited on source_sequence, which never moved (the test's bug, not the
+// plugin's); the real cost is the ~1 s discovery a reopen attempt spends while the camera
+// is absent, plus the back-off (now at most 250 ms).
+TEST_F(PluginFaultsGige, KilledAndRestartedTwentyTimesEachLossAndReturnLoggedOnce) {
   Plugin p;
   ASSERT_NE(p.api, nullptr);
   ASSERT_EQ(p.set("camera", spec()), VSP_OK);
   ASSERT_EQ(p.set("camera_sync", "live"), VSP_OK);
+  ASSERT_EQ(p.set("layer_mode", "feedback"), VSP_OK);
   uint64_t n = 0;
-  VspFaceFrame f = tick_until(p, n, 15s, [](const VspFaceFrame& r, Plugin&) { return r.camera_state == VSP_CAMERA_STREAMING; });
-  ASSERT_EQ(f.camera_state, VSP_CAMERA_STREAMING) << log_text();
+  const auto flowing = [](const VspFaceFrame& r, Plugin& pl) {
+    return r.camera_state == VSP_CAMERA_STREAMING && pl.alpha_sum() > 0;
+  };
+  VspFaceFrame f = tick_until(p, n, 15s, flowing);
+  ASSERT_TRUE(flowing(f, p)) << log_text();
   constexpr int kCycles = 20;
   double worst_return_s = 0;
   for (int cycle = 1; cycle <= kCycles; ++cycle) {
     camera_->kill_hard();
     f = tick_until(p, n, 5s, [](const VspFaceFrame& r, Plugin&) { return r.camera_state == VSP_CAMERA_LOST; });
     ASSERT_EQ(f.camera_state, VSP_CAMERA_LOST) << "cycle " << cycle << ": loss not seen\n" << log_text();
+    EXPECT_EQ(p.alpha_sum(), 0) << "cycle " << cycle << ": the dead camera's picture is on air";
     ASSERT_TRUE(camera_->start()) << "cycle " << cycle;
     const auto back = std::chrono::steady_clock::now();
-    const uint64_t seq_before = f.source_sequence;
-    f = tick_until(p, n, 10s, [&](const VspFaceFrame& r, Plugin&) {
-      return r.camera_state == VSP_CAMERA_STREAMING && r.source_sequence > seq_before;
-    });
-    ASSERT_EQ(f.camera_state, VSP_CAMERA_STREAMING) << "cycle " << cycle << ": never came back\n" << log_text();
-    worst_return_s = std::max(worst_return_s, std::chrono::duration<double>(std::chrono::steady_clock::now() - back).count());
+    f = tick_until(p, n, 10s, flowing);
+    ASSERT_TRUE(flowing(f, p)) << "cycle " << cycle << ": never came back\n" << log_text();
+    const double return_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - back).count();
+    std::printf("cycle %2d: camera back at %.3f s, frames again after %.2f s\n", cycle,
+                std::chrono::duration<double>(back - g_log_epoch).count(), return_s);
+    worst_return_s = std::max(worst_return_s, return_s);
     EXPECT_EQ(f.camera_loss_count, static_cast<uint32_t>(cycle));
   }
-  EXPECT_LT(worst_return_s, 2.0) << "slowest return after the camera was back";
+  EXPECT_LT(worst_return_s, 2.0) << "slowest return after the camera was back\n" << log_text();
   EXPECT_EQ(count_logged("' lost (loss "), static_cast<size_t>(kCycles)) << log_text();
   EXPECT_EQ(count_logged("' reconnected after"), static_cast<size_t>(kCycles)) << log_text();
   std::printf("20 kill/restart cycles over %llu ticks; slowest return %.2f s\n", static_cast<unsigned long long>(n),
               worst_return_s);
+}
+
+// A long outage (8 s: the reopen back-off has reached its cap) is picked up within 2 s of
+// the camera's return too. With the old 2 s cap, attempts were ~3 s apart (1 s discovery
+// + 2 s) and a return could wait that long.
+TEST_F(PluginFaultsGige, ReturnAfterALongOutageIsPickedUpWithinTwoSeconds) {
+  Plugin p;
+  ASSERT_NE(p.api, nullptr);
+  ASSERT_EQ(p.set("camera", spec()), VSP_OK);
+  ASSERT_EQ(p.set("camera_sync", "live"), VSP_OK);
+  ASSERT_EQ(p.set("layer_mode", "feedback"), VSP_OK);
+  uint64_t n = 0;
+  const auto flowing = [](const VspFaceFrame& r, Plugin& pl) {
+    return r.camera_state == VSP_CAMERA_STREAMING && pl.alpha_sum() > 0;
+  };
+  VspFaceFrame f = tick_until(p, n, 15s, flowing);
+  ASSERT_TRUE(flowing(f, p)) << log_text();
+  double worst_return_s = 0;
+  for (const auto outage : {8000ms, 6500ms}) {
+    camera_->kill_hard();
+    tick_until(p, n, outage, [](const VspFaceFrame&, Plugin&) { return false; });
+    ASSERT_TRUE(camera_->start());
+    const auto back = std::chrono::steady_clock::now();
+    f = tick_until(p, n, 10s, flowing);
+    ASSERT_TRUE(flowing(f, p)) << "never came back\n" << log_text();
+    const double return_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - back).count();
+    std::printf("outage %lld ms: frames again %.2f s after the camera was back\n",
+                static_cast<long long>(outage.count()), return_s);
+    worst_return_s = std::max(worst_return_s, return_s);
+  }
+  EXPECT_LT(worst_return_s, 2.0) << log_text();
 }
 
 // ----- files -----

@@ -67,8 +67,12 @@ struct OpenOptions {
   /// No frame for this long while streaming → the device is declared lost.
   std::chrono::milliseconds loss_timeout{500};
   /// First wait before a reopen attempt; doubled after every failed attempt up to the max.
+  /// The max is short on purpose: a GigE reopen attempt already takes about 1 s when the
+  /// camera is absent (Aravis' discovery waits that long for an answer), so attempts are
+  /// at most ~1.25 s apart and a camera that comes back is streaming again within about
+  /// 1.5 s of answering (issue 15: within 2 s). A 2 s cap made that up to 3 s.
   std::chrono::milliseconds reconnect_backoff_initial{100};
-  std::chrono::milliseconds reconnect_backoff_max{2000};
+  std::chrono::milliseconds reconnect_backoff_max{250};
   /// Buffers in the device/driver pool (GigE stream buffers, V4L2 mmap buffers).
   uint32_t buffer_count = 8;
   /// Deliver frames the transport flagged incomplete (status Incomplete) instead of
