@@ -7,7 +7,6 @@
 //
 // FACEOVER_TEST_PLUGIN (environment) points the tests at another build of faceover.so,
 // so they can be run against an older plugin to see them fail.
-#include <dlfcn.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 #include <vsp/vsp_plugin.h>
@@ -18,42 +17,23 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "../tracker/capture/fake_gv_camera.h"
+#include "plugin_harness.h"
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
 namespace {
 
-std::mutex g_log_mutex;
-std::vector<std::string> g_log;
-void log_cb(VspHostContext, uint32_t, const char* msg) {
-  std::lock_guard<std::mutex> lock(g_log_mutex);
-  g_log.emplace_back(msg);
-}
-size_t count_logged(const std::string& s) {
-  std::lock_guard<std::mutex> lock(g_log_mutex);
-  size_t n = 0;
-  for (const auto& l : g_log)
-    if (l.find(s) != std::string::npos) ++n;
-  return n;
-}
-std::string log_text() {
-  std::lock_guard<std::mutex> lock(g_log_mutex);
-  std::string out;
-  for (const auto& l : g_log) out += l + "\n";
-  return out;
-}
-void clear_log() {
-  std::lock_guard<std::mutex> lock(g_log_mutex);
-  g_log.clear();
-}
+faceover::test::LogSink g_log;
+size_t count_logged(const std::string& s) { return g_log.count(s); }
+std::string log_text() { return g_log.text(); }
+void clear_log() { g_log.clear(); }
 
 const char* plugin_path() {
   const char* env = std::getenv("FACEOVER_TEST_PLUGIN");
@@ -83,7 +63,7 @@ std::string still_png() {
 constexpr uint32_t kW = 160, kH = 90;
 
 struct Plugin {
-  void* handle = nullptr;
+  faceover::test::PluginLibrary lib{plugin_path()};
   const VspPluginApi* api = nullptr;
   VspInstance inst = nullptr;
   VspResult created = VSP_ERR_INTERNAL;
@@ -93,11 +73,8 @@ struct Plugin {
 
   explicit Plugin(std::string ocio = "faceover://default", std::string working_space = "lin_rec709")
       : config(std::move(ocio)), working(std::move(working_space)) {
-    host = VspHostApi{sizeof(VspHostApi), VSP_ABI_VERSION, nullptr, "faults_test", config.c_str(), working.c_str(), log_cb};
-    handle = dlopen(plugin_path(), RTLD_NOW | RTLD_LOCAL);
-    if (!handle) return;
-    auto get = reinterpret_cast<VspGetApiFn>(dlsym(handle, VSP_ENTRY_SYMBOL));
-    if (!get || get(VSP_ABI_VERSION, &host, &api) != VSP_OK) {
+    host = faceover::test::host_api(g_log, "faults_test", config.c_str(), working.c_str());
+    if (!lib.get_api() || lib.get_api()(VSP_ABI_VERSION, &host, &api) != VSP_OK) {
       api = nullptr;
       return;
     }
@@ -109,16 +86,10 @@ struct Plugin {
       if (inst) api->destroy(inst);
       api->unload();
     }
-    if (handle) dlclose(handle);
   }
   VspResult set(const char* name, const std::string& value) {
-    for (uint32_t i = 0; i < api->param_count; ++i)
-      if (std::string(name) == api->params[i].name) {
-        const VspParamValue v{sizeof(VspParamValue), VSP_PARAM_STRING, 0, 0, value.c_str()};
-        return api->set_param(inst, i, &v);
-      }
-    ADD_FAILURE() << "no parameter " << name;
-    return VSP_ERR_INVALID_ARG;
+    const VspParamValue v = faceover::test::string_value(value.c_str());
+    return api->set_param(inst, faceover::test::param_index(*api, name), &v);
   }
   VspResult last_result = VSP_OK;
   VspFaceFrame tick(uint64_t n) {

@@ -10,7 +10,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <mutex>
 #include <string>
 #include <vector>
 
@@ -26,19 +25,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::mutex g_mutex;
-std::vector<std::string> g_log;
-void log_cb(VspHostContext, uint32_t, const char* m) {
-  std::lock_guard<std::mutex> lock(g_mutex);
-  g_log.emplace_back(m);
-}
-std::string last_log() {
-  std::lock_guard<std::mutex> lock(g_mutex);
-  return g_log.empty() ? "" : g_log.back();
-}
-
-const VspHostApi kHost{sizeof(VspHostApi), VSP_ABI_VERSION, nullptr, "instance_test", "faceover://default", "lin_rec709",
-                       log_cb};
+faceover::test::LogSink g_log;
+std::string last_log() { return g_log.last(); }
+const VspHostApi kHost = faceover::test::host_api(g_log, "instance_test");
 
 uint32_t index_of(const std::string& name) {
   for (uint32_t i = 0; i < kParamCount; ++i)

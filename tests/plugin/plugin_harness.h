@@ -9,6 +9,7 @@
 #include <vsp/vsp_plugin.h>
 
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <mutex>
 #include <string>
@@ -27,11 +28,29 @@ class LogSink {
     std::lock_guard<std::mutex> lock(sink->m_);
     sink->lines_.emplace_back(level, msg);
   }
-  [[nodiscard]] bool contains(const std::string& s) const {
+  [[nodiscard]] bool contains(const std::string& s) const { return count(s) > 0; }
+  /// How many lines contain `s` ("logged once" checks).
+  [[nodiscard]] size_t count(const std::string& s) const {
     std::lock_guard<std::mutex> lock(m_);
-    for (const auto& l : lines_)
-      if (l.second.find(s) != std::string::npos) return true;
-    return false;
+    size_t n = 0;
+    for (const auto& l : lines_) n += l.second.find(s) != std::string::npos;
+    return n;
+  }
+  /// The newest line ("" before any), for checking the reason a call was refused.
+  [[nodiscard]] std::string last() const {
+    std::lock_guard<std::mutex> lock(m_);
+    return lines_.empty() ? std::string() : lines_.back().second;
+  }
+  /// Every line, one per row, for a failure message.
+  [[nodiscard]] std::string text() const {
+    std::lock_guard<std::mutex> lock(m_);
+    std::string out;
+    for (const auto& l : lines_) out += l.second + "\n";
+    return out;
+  }
+  void clear() {
+    std::lock_guard<std::mutex> lock(m_);
+    lines_.clear();
   }
   /// Polls for up to `timeout` (the plugin's threads log asynchronously to the ticks).
   [[nodiscard]] bool wait_for(const std::string& s, std::chrono::milliseconds timeout) const {
@@ -78,9 +97,10 @@ class PluginLibrary {
 
 /// A host table at this header's ABI version, with the default OCIO config, working
 /// space lin_rec709, and `sink` behind the log callback.
-inline VspHostApi host_api(LogSink& sink, const char* host_name) {
+inline VspHostApi host_api(LogSink& sink, const char* host_name, const char* ocio_config = "faceover://default",
+                           const char* working_space = "lin_rec709") {
   return VspHostApi{sizeof(VspHostApi), VSP_ABI_VERSION, reinterpret_cast<VspHostContext>(&sink),
-                    host_name, "faceover://default", "lin_rec709", &LogSink::callback};
+                    host_name, ocio_config, working_space, &LogSink::callback};
 }
 
 /// The index of the parameter called `name`; a test failure and param_count (an index

@@ -47,6 +47,8 @@ studio_qtest(studio_calibration_page_test NAME StudioCalibration SOURCES calibra
   LOCKS gvcp_discovery_port)
 studio_qtest(studio_overrides_page_test NAME StudioOverrides SOURCES overrides_page_test.cpp
   FUNCTIONS muteAu26WrittenByTheAppSilencesOpenJawInThePlugin firDelayShownBesideTheSetting)
+# It drives the real faceover.so over the C ABI, so it is the one studio test that sees vsp_plugin.h.
+target_link_libraries(studio_overrides_page_test PRIVATE faceover::abi)
 studio_qtest(studio_monitor_page_test NAME StudioMonitor SOURCES monitor_page_test.cpp
   FUNCTIONS monitorFollowsTheCameraAndMovesTheAvatar
   FIXTURES studio_photos)
