@@ -152,10 +152,12 @@ TEST(Player, TimecodesFollowTheSidecarOrCountFromZero) {
 }
 
 TEST(Player, XfacesSampleRenders) {
-  // The project's shared/ folder is beside the clone (and beside the worktrees' folder).
+  // Xface's sample is in the project's shared/ folder, beside the clone (as in CI) or
+  // beside the worktrees' folder; it may not be committed, so like AnimFapFile's test of
+  // the same file this skips, saying so, only where neither is there.
   fs::path sample = FACEOVER_SOURCE_DIR "/../shared/reference/xface-joy-sample.fap";
   if (!fs::exists(sample)) sample = FACEOVER_SOURCE_DIR "/../../shared/reference/xface-joy-sample.fap";
-  ASSERT_TRUE(fs::exists(sample)) << sample;
+  if (!fs::exists(sample)) GTEST_SKIP() << "Xface's sample " << sample << " absent; not run";
   const fs::path dir = temp_dir("xface");
   const auto frames = play_fap(package(), sample, dir, small());
   EXPECT_EQ(frames.size(), 108u);
