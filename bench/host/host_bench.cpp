@@ -19,6 +19,7 @@
 #include "faceover/host/exr_output.h"
 #include "faceover/host/image.h"
 #include "faceover/host/layer.h"
+#include "faceover/host/plate_lut.h"
 #include "faceover/host/sidecar.h"
 
 using namespace faceover;
@@ -134,6 +135,49 @@ void BM_OcioCpuDisplayView(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_OcioCpuDisplayView)->Arg(720)->Arg(1080)->Unit(benchmark::kMillisecond);
+
+// A video plate frame as OpenCV decodes it (8-bit BGR, random codes) into the working
+// space. Baseline: the codes as floats, then OCIO's CPU processor over the full frame
+// (what vshost did per tick before the table). Arg 1: 0 = lin_rec709 (one look-up per
+// channel), 1 = acescg (a curve then a matrix: three table rows summed).
+std::vector<uint8_t> random_bgr(int w, int h) {
+  std::vector<uint8_t> px(static_cast<size_t>(w) * h * 3);
+  uint32_t x = 12345;
+  for (auto& v : px) v = static_cast<uint8_t>((x = x * 1664525u + 1013904223u) >> 24);
+  return px;
+}
+
+void BM_OcioCpuPlate(benchmark::State& state) {
+  const int h = static_cast<int>(state.range(0)), w = width_for(h);
+  const colour::Processor p = config().processor("srgb_texture", state.range(1) == 0 ? "lin_rec709" : "acescg");
+  const auto bgr = random_bgr(w, h);
+  ImageRGBA img(w, h);
+  for (auto _ : state) {
+    for (size_t i = 0, n = static_cast<size_t>(w) * h; i < n; ++i) {
+      float* d = img.pixels.data() + i * 4;
+      d[0] = static_cast<float>(bgr[i * 3 + 2]) * (1.0f / 255.0f);
+      d[1] = static_cast<float>(bgr[i * 3 + 1]) * (1.0f / 255.0f);
+      d[2] = static_cast<float>(bgr[i * 3]) * (1.0f / 255.0f);
+      d[3] = 1.0f;
+    }
+    p.apply(img.pixels.data(), w, h, 4);
+    benchmark::DoNotOptimize(img.pixels.data());
+  }
+}
+BENCHMARK(BM_OcioCpuPlate)->ArgsProduct({{720, 1080}, {0, 1}})->Unit(benchmark::kMillisecond);
+
+void BM_PlateLut(benchmark::State& state) {
+  const int h = static_cast<int>(state.range(0)), w = width_for(h);
+  const PlateLut lut(config().processor("srgb_texture", state.range(1) == 0 ? "lin_rec709" : "acescg"), 8);
+  if (!lut.baked()) state.SkipWithError(lut.why_not_baked().c_str());
+  const auto bgr = random_bgr(w, h);
+  ImageRGBA img(w, h);
+  for (auto _ : state) {
+    lut.apply(bgr.data(), w, h, 3, static_cast<size_t>(w) * 3, img);
+    benchmark::DoNotOptimize(img.pixels.data());
+  }
+}
+BENCHMARK(BM_PlateLut)->ArgsProduct({{720, 1080}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 // The preview's display transform as vshost runs it: the baked table, half → 8-bit BGR.
 void BM_DisplayLut(benchmark::State& state) {

@@ -11,6 +11,7 @@ faceover_library(faceover_host ALIAS faceover::host
     src/layer.cpp
     src/display_lut.cpp
     src/output_workers.cpp
+    src/plate_lut.cpp
     src/plate.cpp
     src/composite.cpp
     src/exr_output.cpp

@@ -20,6 +20,7 @@ OutputWorkers::OutputWorkers(int width_px, int height_px, std::size_t layer_coun
     if (!*s) continue;
     auto w = std::make_unique<Worker>();
     w->sink = std::move(*s);
+    if (s == &record) record_ = w.get();
     workers_.push_back(std::move(w));
   }
   for (auto& w : workers_) w->thread = std::thread([this, wp = w.get()] { run(*wp); });
@@ -75,8 +76,29 @@ void OutputWorkers::submit(OutputFrame* frame) {
   }
 }
 
+void OutputWorkers::submit_records_only(uint64_t tick_index, uint64_t host_time_ns,
+                                        const std::vector<FrameRecord>& records) {
+  if (record_ == nullptr) return;
+  auto f = std::make_unique<OutputFrame>();  // no pixels: a few hundred bytes per layer
+  f->tick_index = tick_index;
+  f->host_time_ns = host_time_ns;
+  f->records = records;
+  f->records_only = true;
+  std::unique_lock lock(mutex_);
+  rethrow_locked();
+  record_->queue.push_back(f.get());
+  records_only_.push_back(std::move(f));
+  record_->wake.notify_one();
+}
+
 void OutputWorkers::release(OutputFrame* frame) {
   // Called with mutex_ held.
+  if (frame->records_only) {
+    // Taken in order by the one record worker: it is the oldest entry.
+    records_only_.pop_front();
+    freed_.notify_all();
+    return;
+  }
   const auto index = static_cast<std::size_t>(
       std::find_if(frames_.begin(), frames_.end(), [&](const auto& p) { return p.get() == frame; }) - frames_.begin());
   if (--users_[index] == 0) {
@@ -111,7 +133,7 @@ void OutputWorkers::run(Worker& w) {
 
 void OutputWorkers::drain() {
   std::unique_lock lock(mutex_);
-  freed_.wait(lock, [&] { return free_.size() == frames_.size() || error_; });
+  freed_.wait(lock, [&] { return (free_.size() == frames_.size() && records_only_.empty()) || error_; });
   rethrow_locked();
 }
 

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "faceover/host/plate_lut.h"
 #include "faceover/support/error.h"
 
 namespace faceover::host {
@@ -131,7 +132,7 @@ ImageRGBA from_mat(const cv::Mat& mat, const std::string& what) {
   return out;
 }
 
-ImageRGBA read_image(const std::string& path) {
+cv::Mat read_mat(const std::string& path) {
   cv::Mat mat;
   try {
     mat = cv::imread(path, cv::IMREAD_UNCHANGED);
@@ -139,8 +140,10 @@ ImageRGBA read_image(const std::string& path) {
     throw Error("plate '" + path + "': OpenCV cannot read it: " + e.what());
   }
   if (mat.empty()) throw Error("plate '" + path + "': OpenCV cannot decode it as an image");
-  return from_mat(mat, "plate '" + path + "'");
+  return mat;
 }
+
+ImageRGBA read_image(const std::string& path) { return from_mat(read_mat(path), "plate '" + path + "'"); }
 
 // Converts into the working space, resizes in linear light, forces alpha to 1.
 class Conformer {
@@ -150,6 +153,24 @@ class Conformer {
 
   ImageRGBA conform(ImageRGBA frame, int width_px, int height_px) const {
     if (!processor_.is_no_op()) processor_.apply(frame.pixels.data(), frame.width_px, frame.height_px, 4);
+    return fit(std::move(frame), width_px, height_px);
+  }
+
+  // An OpenCV frame of a video or sequence, every tick: 8/16-bit codes go through a table
+  // baked from the processor (PlateLut, near a memcpy), float ones through the processor.
+  ImageRGBA conform(const cv::Mat& mat, int width_px, int height_px, const std::string& what) {
+    const int bits = mat.depth() == CV_8U ? 8 : mat.depth() == CV_16U ? 16 : 0;
+    const int ch = mat.channels();
+    if (bits == 0 || (ch != 1 && ch != 3 && ch != 4)) return conform(from_mat(mat, what), width_px, height_px);
+    std::optional<PlateLut>& lut = bits == 8 ? lut8_ : lut16_;
+    if (!lut) lut.emplace(processor_, bits);
+    ImageRGBA frame;
+    lut->apply(mat.data, mat.cols, mat.rows, ch, mat.step[0], frame);
+    return fit(std::move(frame), width_px, height_px);
+  }
+
+ private:
+  static ImageRGBA fit(ImageRGBA frame, int width_px, int height_px) {
     if (frame.width_px != width_px || frame.height_px != height_px) {
       const cv::Mat src(frame.height_px, frame.width_px, CV_32FC4, frame.pixels.data());
       ImageRGBA out(width_px, height_px);
@@ -162,8 +183,8 @@ class Conformer {
     return frame;
   }
 
- private:
   colour::Processor processor_;
+  std::optional<PlateLut> lut8_, lut16_;  // baked on the first frame of that depth
 };
 
 class GeneratedPlate final : public Plate {
@@ -257,7 +278,9 @@ class SequencePlate final : public Plate {
   [[nodiscard]] const std::string& colourspace() const override { return colourspace_; }
 
   const ImageRGBA& next(int width_px, int height_px) override {
-    frame_ = conformer_.conform(read(files_[index_]), width_px, height_px);
+    const std::string& file = files_[index_];
+    frame_ = kind_ == PlateKind::exr_sequence ? conformer_.conform(read_exr(file), width_px, height_px)
+                                              : conformer_.conform(read_mat(file), width_px, height_px, "plate '" + file + "'");
     index_ = (index_ + 1) % files_.size();
     return frame_;
   }
@@ -302,7 +325,7 @@ class VideoPlate final : public Plate {
       open();
       if (!capture_.read(mat) || mat.empty()) throw Error("plate '" + path_ + "': no frame after rewinding");
     }
-    frame_ = conformer_.conform(from_mat(mat, "plate '" + path_ + "'"), width_px, height_px);
+    frame_ = conformer_.conform(mat, width_px, height_px, "plate '" + path_ + "'");
     return frame_;
   }
 

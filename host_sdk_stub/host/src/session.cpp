@@ -280,7 +280,7 @@ struct Session::Impl {
     // stays whole; a record is appended only after its frame exists. (Only this worker
     // touches the counters; finish() reads them after the workers drained.)
     try {
-      if (options.out_dir) {
+      if (options.out_dir && !f.records_only) {
         std::vector<ExrLayerPart> parts;
         for (size_t i = 0; i < f.layers.size(); ++i) parts.push_back({&f.layers[i], &f.records[i]});
         write_frame_exr(out_dir / exr_frame_name(f.tick_index), options.no_composite ? nullptr : &f.composite, parts, exr);
@@ -348,7 +348,14 @@ struct Session::Impl {
     OutputFrame* frame = workers->acquire();
     if (frame == nullptr) {
       logger.warning(tick_text(tick, timecode_from_vsp(tick.timecode)) +
-                     ": output frame dropped: the EXR/preview writers are behind (all frames queued)");
+                     ": output frame dropped: the EXR/preview writers are behind (all frames queued); its sidecar "
+                     "line is kept, flagged output_dropped");
+      std::vector<FrameRecord> records;
+      for (auto& slot : layers) {
+        records.push_back(slot.record);
+        records.back().output_dropped = true;
+      }
+      workers->submit_records_only(t, tick.host_time_ns, records);
     } else {
       frame->tick_index = t;
       frame->host_time_ns = tick.host_time_ns;

@@ -33,6 +33,7 @@ std::string face_record_json(const FrameRecord& record, uint64_t host_time_ns) {
   j["drop_frame"] = record.timecode.rate.drop_frame;
   j["host_time_ns"] = host_time_ns;
   j["layer_composited"] = record.layer_composited;
+  j["output_dropped"] = record.output_dropped;
   j["plugin_result"] = vsp_result_name(record.plugin_result);
   j["tracked"] = f.tracked != 0;
   j["confidence"] = f.confidence;

@@ -12,6 +12,7 @@ faceover_test(host_test
     display_lut_test.cpp
     output_workers_test.cpp
     composite_test.cpp
+    plate_lut_test.cpp
     plate_test.cpp
     exr_output_test.cpp
     sidecar_test.cpp

@@ -82,3 +82,53 @@ TEST(HostOutputWorkers, AWriterErrorReachesTheTickThread) {
     EXPECT_STREQ(e.what(), "EXR 'x': disk full");
   }
 }
+
+// A dropped realtime frame keeps its record: the records-only entry reaches the record
+// sink (and only it), without pixels, in tick order behind the frames already queued.
+TEST(HostOutputWorkers, ADroppedFrameKeepsItsRecordsInTickOrder) {
+  std::atomic<bool> release{false};
+  std::mutex m;
+  std::vector<std::pair<uint64_t, bool>> recorded;  // tick, records_only
+  std::vector<uint64_t> monitored;
+  {
+    OutputWorkers w(
+        4, 4, 2, 2, /*realtime=*/true,
+        [&](const OutputFrame& f) {
+          while (!release) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+          std::lock_guard l(m);
+          recorded.emplace_back(f.tick_index, f.records_only);
+          EXPECT_EQ(f.records.size(), 2u);
+          if (f.records_only) {
+            EXPECT_TRUE(f.records[0].output_dropped);
+            EXPECT_EQ(f.records[1].tick_index, f.tick_index);
+            EXPECT_TRUE(f.layers.empty());
+          }
+        },
+        [&](const OutputFrame& f) {
+          std::lock_guard l(m);
+          monitored.push_back(f.tick_index);
+        });
+    for (uint64_t t = 0; t < 5; ++t) {
+      OutputFrame* f = w.acquire();
+      if (f == nullptr) {
+        std::vector<FrameRecord> records(2);
+        for (auto& r : records) {
+          r.tick_index = t;
+          r.output_dropped = true;
+        }
+        w.submit_records_only(t, 1000 + t, records);
+        continue;
+      }
+      f->tick_index = t;
+      f->records_only = false;
+      w.submit(f);
+    }
+    EXPECT_EQ(w.dropped(), 3u);  // ticks 2, 3, 4: both frames held by the stuck writer
+    release = true;
+    w.drain();
+    EXPECT_EQ(w.in_flight(), 0u);
+  }
+  const std::vector<std::pair<uint64_t, bool>> expected{{0, false}, {1, false}, {2, true}, {3, true}, {4, true}};
+  EXPECT_EQ(recorded, expected);
+  EXPECT_EQ(monitored, (std::vector<uint64_t>{0, 1}));  // nothing to show for a dropped tick
+}

@@ -57,10 +57,19 @@ TEST(HostSidecar, RecordHasTheDocumentedFields) {
   EXPECT_EQ(j["source_timestamp_ns"].get<uint64_t>(), 123456789012345ull);
   EXPECT_EQ(j["face_timecode"], "00:01:00;02");
   EXPECT_EQ(j["layer_composited"], true);
+  EXPECT_EQ(j["output_dropped"], false);
   EXPECT_EQ(j["plugin_result"], "VSP_OK");
   ASSERT_EQ(j["faps"].size(), 1u);  // only present FAPs
   EXPECT_DOUBLE_EQ(j["faps"]["3"].get<double>(), 0.25);
   EXPECT_EQ(j["fapu"].size(), 5u);
+}
+
+TEST(HostSidecar, ADroppedOutputFrameIsFlaggedInItsLine) {
+  FrameRecord r = record(4, "00:01:00;02");
+  r.output_dropped = true;
+  const auto j = nlohmann::json::parse(face_record_json(r, 1));
+  EXPECT_EQ(j["output_dropped"], true);
+  EXPECT_EQ(j["tick"], 4);  // still a whole record of the tick
 }
 
 TEST(HostSidecar, NonFiniteValuesStillMakeValidJson) {

@@ -83,6 +83,9 @@ struct FrameRecord {
   VspFaceFrame face{};           ///< as the plugin filled it (zeroed on failure)
   VspResult plugin_result = VSP_OK;
   bool layer_composited = false;
+  /// --realtime only: the tick's output frame was dropped (writers behind), so no EXR
+  /// or preview frame exists for it; the sidecar still gets its line, flagged.
+  bool output_dropped = false;
 };
 
 /// "frame_%06d.exr" for tick `tick_index`.

@@ -18,6 +18,12 @@
 //   realtime           — acquire() returns nullptr at once: that tick's outputs are
 //                        dropped, counted in dropped(), and the caller logs it with the
 //                        tick's timecode. Nothing is dropped silently.
+// A dropped frame keeps its sidecar line (the sidecar is the record of every tick): the
+// tick hands its records alone to the record worker with submit_records_only(), which
+// queues them, without pixels, behind the frames already queued, so the lines stay in
+// tick order and the line says "output_dropped":true. They need no frame from the pool,
+// so they are never dropped; they are small (one FrameRecord per layer) and the queue of
+// them drains as soon as the EXR in front of them is written.
 //
 // Errors: a sink that throws stops that worker's writing; the exception is rethrown on
 // the tick thread by the next acquire()/submit()/drain(). Threading: acquire(),
@@ -48,6 +54,8 @@ struct OutputFrame {
   Layer composite;                  ///< RGBA16F, whole frame (unused with --no-composite)
   std::vector<Layer> layers;        ///< RGBA16F copies of each layer's data window
   std::vector<FrameRecord> records; ///< one per layer
+  /// True for submit_records_only(): no pixels, only the records of a dropped tick.
+  bool records_only = false;
 };
 
 class OutputWorkers {
@@ -68,7 +76,12 @@ class OutputWorkers {
   OutputFrame* acquire();
   /// Hands a filled frame to the workers, in tick order.
   void submit(OutputFrame* frame);
-  /// Waits until every submitted frame has been written.
+  /// Realtime drop: hands the tick's records (their output_dropped set by the caller) to
+  /// the record sink as an OutputFrame with records_only set and no pixels, in tick order
+  /// behind the frames already submitted. Never blocks, never drops. No-op without a
+  /// record sink.
+  void submit_records_only(uint64_t tick_index, uint64_t host_time_ns, const std::vector<FrameRecord>& records);
+  /// Waits until every submitted frame (and records-only entry) has been written.
   void drain();
   [[nodiscard]] uint64_t dropped() const { return dropped_; }
   /// Frames queued or being written now (for the log).
@@ -92,6 +105,8 @@ class OutputWorkers {
   std::condition_variable freed_;
   std::deque<OutputFrame*> free_;
   std::vector<std::unique_ptr<Worker>> workers_;
+  Worker* record_ = nullptr;  // the record sink's worker, if any
+  std::deque<std::unique_ptr<OutputFrame>> records_only_;  // queued records-only entries
   bool stop_ = false;
   std::exception_ptr error_;
   uint64_t dropped_ = 0;

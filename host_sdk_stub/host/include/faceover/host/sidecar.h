@@ -2,11 +2,15 @@
 //
 // One JSON object per tick on one line, in tick order:
 //   {"tick":0,"timecode":"10:00:00:00","rate":"25","drop_frame":false,
-//    "host_time_ns":..., "layer_composited":true,"plugin_result":"VSP_OK",
+//    "host_time_ns":..., "layer_composited":true,"output_dropped":false,
+//    "plugin_result":"VSP_OK",
 //    "tracked":true,"confidence":0.75,"latency_frames":2,
 //    "source_timestamp_ns":..., "source_sequence":...,
 //    "face_timecode":"10:00:00:00","faps":{"3":0.25,...},"fapu":[...]}
 // "faps" holds only the FAPs whose mask bit is set, keyed by FAP number.
+// "output_dropped" is true for a --realtime tick whose output frame was dropped (the
+// writers were behind): that tick has no EXR and no preview frame, but it keeps its line
+// (the sidecar is the record of every tick).
 //
 // Crash safety: the file is opened O_APPEND (truncated at start) and each record is
 // formatted in memory and written with a single write(2) of the whole line, then
