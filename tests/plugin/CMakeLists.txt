@@ -2,6 +2,8 @@ faceover_test(plugin_params_test SOURCES params_test.cpp LIBS faceover_plugin_co
 # The plugin core's own units, linked directly (plugin_core_test_util.h).
 faceover_test(plugin_chain_adapter_test SOURCES chain_adapter_test.cpp LIBS faceover_plugin_core ${CMAKE_DL_LIBS})
 faceover_test(plugin_instance_test SOURCES instance_test.cpp LIBS faceover_plugin_core faceover::model ${CMAKE_DL_LIBS})
+faceover_test(plugin_host_test SOURCES host_test.cpp LIBS faceover_plugin_core ${CMAKE_DL_LIBS})
+faceover_test(plugin_camera_health_test SOURCES camera_health_test.cpp LIBS faceover_plugin_core ${CMAKE_DL_LIBS})
 faceover_test(plugin_pipeline_test SOURCES pipeline_test.cpp LIBS faceover_plugin_core ${CMAKE_DL_LIBS}
   PROPERTIES FIXTURES_REQUIRED test_footage)
 # Drives the real faceover.so through the C ABI, as a host would.
