@@ -48,6 +48,8 @@ studio_qtest(studio_calibration_page_test NAME StudioCalibration SOURCES calibra
 studio_qtest(studio_overrides_page_test NAME StudioOverrides SOURCES overrides_page_test.cpp
   FUNCTIONS muteAu26WrittenByTheAppSilencesOpenJawInThePlugin firDelayShownBesideTheSetting
             profileAndOverridesAreOneWriteAFailedOverrideStepKeepsTheOldFile)
+# It drives the real faceover.so over the C ABI, so it is the one studio test that sees vsp_plugin.h.
+target_link_libraries(studio_overrides_page_test PRIVATE faceover::abi)
 studio_qtest(studio_monitor_page_test NAME StudioMonitor SOURCES monitor_page_test.cpp
   FUNCTIONS monitorFollowsTheCameraAndMovesTheAvatar previewMouthOpensOnHandMarkedOpenFrames
   FIXTURES studio_photos)
