@@ -40,6 +40,7 @@ studio_qtest(studio_markup_page_test NAME StudioMarkup SOURCES markup_page_test.
   FIXTURES studio_photos)
 studio_qtest(studio_build_page_test NAME StudioBuild SOURCES build_page_test.cpp
   FUNCTIONS buildReaches100AndSavesAPackage cancelStopsTheBuildAndWritesNothing markupWithAMissingPointIsRefused
+            cancelInsideTheTextureStageReturnsWithinAFractionOfIt
   FIXTURES studio_photos)
 studio_qtest(studio_calibration_page_test NAME StudioCalibration SOURCES calibration_page_test.cpp
   FUNCTIONS calibrateOnCap12ThenFaceoverTrackUsesTheSameThresholds cameraFailingMidCalibrationKeepsTheCalibration

@@ -17,6 +17,7 @@ class BuildPageTest : public QObject {
   void buildReaches100AndSavesAPackage();
   void cancelStopsTheBuildAndWritesNothing();
   void markupWithAMissingPointIsRefused();
+  void cancelInsideTheTextureStageReturnsWithinAFractionOfIt();
 };
 
 void BuildPageTest::buildReaches100AndSavesAPackage() {
@@ -83,6 +84,52 @@ void BuildPageTest::markupWithAMissingPointIsRefused() {
   QVERIFY(page.last_was_error());
   QVERIFY2(page.last_message().contains("10.4") && page.last_message().contains(dir + "/markup.json"),
            qPrintable(page.last_message()));
+}
+
+// Cancel is polled inside the long stages: pressed as the pelted texture starts, the
+// build stops in a small part of the time that stage takes uncancelled, both measured
+// here on the same machine (no absolute timing).
+void BuildPageTest::cancelInsideTheTextureStageReturnsWithinAFractionOfIt() {
+  BuildPage page;
+  page.set_markup_file(studio_test::photos_dir() + "/markup.json");
+  QElapsedTimer clock;
+  qint64 conformed_ms = -1, textured_ms = -1, cancelled_at_ms = -1, done_ms = -1;
+  bool cancel_at_texture = false;
+  connect(&page, &BuildPage::progress_line, this, [&](const QString& line) {
+    if (line.startsWith("conformed:")) {
+      conformed_ms = clock.elapsed();
+      if (cancel_at_texture) {
+        page.cancel_build();
+        cancelled_at_ms = clock.elapsed();
+      }
+    }
+    if (line.startsWith("texture:")) textured_ms = clock.elapsed();
+  });
+  connect(&page, &BuildPage::build_finished, this, [&](bool) { done_ms = clock.elapsed(); });
+
+  // Uncancelled: how long the build and its texture stage take here, now.
+  clock.start();
+  QVERIFY(page.start_build());
+  QTRY_VERIFY_WITH_TIMEOUT(!page.building(), 280000);
+  QVERIFY2(page.has_result(), qPrintable(page.last_message()));
+  QVERIFY(conformed_ms > 0 && textured_ms > conformed_ms && done_ms >= textured_ms);
+  const double full_ms = static_cast<double>(done_ms), texture_ms = static_cast<double>(textured_ms - conformed_ms);
+
+  // Cancelled as the texture stage starts.
+  cancel_at_texture = true;
+  conformed_ms = textured_ms = done_ms = -1;
+  clock.restart();
+  QVERIFY(page.start_build());
+  QTRY_VERIFY_WITH_TIMEOUT(!page.building(), 280000);
+  QVERIFY(cancelled_at_ms >= 0 && done_ms >= cancelled_at_ms);
+  QVERIFY2(page.last_message().contains("cancelled"), qPrintable(page.last_message()));
+  QVERIFY(!page.has_result());
+  QCOMPARE(textured_ms, qint64(-1));  // the texture stage never finished
+  const double cancel_ms = static_cast<double>(done_ms - cancelled_at_ms);
+  qInfo("uncancelled build %.0f ms, its texture stage %.0f ms; cancel at the texture's start returned in %.0f ms", full_ms,
+        texture_ms, cancel_ms);
+  QVERIFY2(cancel_ms < 0.5 * texture_ms,
+           qPrintable(QString("cancel took %1 ms, the texture stage %2 ms").arg(cancel_ms).arg(texture_ms)));
 }
 
 QTEST_MAIN(BuildPageTest)

@@ -25,11 +25,6 @@
 #include "faceover/studio/avatar_preview.h"
 
 namespace faceover::studio {
-namespace {
-
-struct Cancelled {};
-
-}  // namespace
 
 int BuildPage::percent_for_stage(const QString& line) {
   // The stages faceover::model::build_avatar_package reports, in order, with the share
@@ -164,14 +159,17 @@ bool BuildPage::start_build() {
     bool ok = false, cancelled = false;
     QString message;
     try {
-      faceover::model::build_avatar_package(files, {}, [&](const std::string& line) {
-        if (*flag) throw Cancelled{};
+      // The long stages poll the flag inside (model/cancel.h), so a cancel stops the
+      // build within a render or a few thousand vertices, not at the stage's end.
+      faceover::model::BuildOptions options;
+      options.cancel = [flag] { return flag->load(); };
+      faceover::model::build_avatar_package(files, options, [&](const std::string& line) {
         const QString l = QString::fromStdString(line);
         QMetaObject::invokeMethod(self, [self, l] { if (self) self->on_progress(l); }, Qt::QueuedConnection);
       });
       ok = !*flag;
       cancelled = *flag;
-    } catch (const Cancelled&) {
+    } catch (const faceover::model::BuildCancelled&) {
       cancelled = true;
     } catch (const std::exception& e) {
       message = e.what();
@@ -186,11 +184,12 @@ void BuildPage::cancel_build() {
   if (!running_ || !cancel_flag_) return;
   *cancel_flag_ = true;
   cancel_->setEnabled(false);
-  tell("cancelling at the end of the current stage…", false);
+  tell("cancelling…", false);
 }
 
 void BuildPage::on_progress(const QString& line) {
   log_->appendPlainText(line);
+  emit progress_line(line);
   if (const int pct = percent_for_stage(line); pct > bar_->value()) bar_->setValue(pct);
 }
 

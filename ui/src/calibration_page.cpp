@@ -114,12 +114,10 @@ CalibrationPage::CalibrationPage(TrackingSession* session, QWidget* parent) : QW
 
   auto* plots = new QGroupBox("AU score (solid) against threshold (dashed)", this);
   auto* pl = new QGridLayout(plots);
-  const QColor colours[] = {QColor(255, 170, 60), QColor(255, 100, 100), QColor(120, 200, 255), QColor(190, 130, 255),
-                            QColor(255, 220, 90), QColor(120, 240, 160), QColor(90, 230, 230), QColor(255, 120, 220)};
   for (size_t i = 0; i < plots_.size(); ++i) {
     plots_[i] = new ScrollingPlot(QString("AU%1").arg(faceover::tracker::facs_number(i)), 0, 1, plots);
     plots_[i]->set_auto_range(true);
-    plots_[i]->add_series("score", colours[i], true);
+    plots_[i]->add_series("score", au_colour(faceover::tracker::facs_number(i)), true);
     pl->addWidget(plots_[i], static_cast<int>(i / 2), static_cast<int>(i % 2));
   }
 

@@ -25,15 +25,13 @@ MonitorPage::MonitorPage(TrackingSession* session, QWidget* parent) : QWidget(pa
   const char* names[] = {"yaw", "pitch", "roll"};
   for (size_t i = 0; i < 3; ++i) gauges_[i] = new PoseGauge(names[i], 30 * M_PI / 180, this);
   aus_ = new ScrollingPlot("AU outputs (after overrides and FIR)", 0, 1, this);
-  const QColor colours[] = {QColor(255, 170, 60), QColor(255, 100, 100), QColor(120, 200, 255), QColor(190, 130, 255),
-                            QColor(255, 220, 90), QColor(120, 240, 160), QColor(90, 230, 230), QColor(255, 120, 220)};
   for (size_t i = 0; i < faceover::anim::kTrackedAus.size(); ++i)
-    aus_->add_series(QString("AU%1").arg(faceover::anim::kTrackedAus[i]), colours[i]);
+    aus_->add_series(QString("AU%1").arg(faceover::anim::kTrackedAus[i]), au_colour(faceover::anim::kTrackedAus[i]));
   faps_ = new ScrollingPlot("FAPs (FAPU)", -200, 600, this);
   faps_->set_auto_range(true);
-  for (size_t i = 0; i < kPlottedFaps.size(); ++i) faps_->add_series(QString("FAP%1").arg(kPlottedFaps[i]), colours[i + 3]);
+  for (size_t i = 0; i < kPlottedFaps.size(); ++i) faps_->add_series(QString("FAP%1").arg(kPlottedFaps[i]), series_colour(i + 3));
   pose_faps_ = new ScrollingPlot("FAP 48-50 head pitch/yaw/roll (1e-5 rad)", -50000, 50000, this);
-  for (int n = 48; n <= 50; ++n) pose_faps_->add_series(QString("FAP%1").arg(n), colours[n - 48]);
+  for (int n = 48; n <= 50; ++n) pose_faps_->add_series(QString("FAP%1").arg(n), series_colour(static_cast<std::size_t>(n - 48)));
   readout_ = new QLabel(this);
   readout_->setStyleSheet("font-family: monospace;");
   message_ = new QLabel(this);

@@ -5,8 +5,23 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+
+#include "faceover/anim/track_sample.h"
 
 namespace faceover::studio {
+
+QColor series_colour(std::size_t k) {
+  static const QColor kPalette[] = {QColor(255, 170, 60), QColor(255, 100, 100), QColor(120, 200, 255),
+                                    QColor(190, 130, 255), QColor(255, 220, 90),  QColor(120, 240, 160),
+                                    QColor(90, 230, 230),  QColor(255, 120, 220)};
+  return kPalette[k % std::size(kPalette)];
+}
+
+QColor au_colour(int facs) {
+  const auto idx = faceover::anim::tracked_au_index(facs);
+  return series_colour(idx ? static_cast<std::size_t>(*idx) : 0);
+}
 
 ScrollingPlot::ScrollingPlot(const QString& title, double y_min, double y_max, QWidget* parent, int capacity)
     : QWidget(parent), title_(title), y_min_(y_min), y_max_(y_max), capacity_(capacity) {

@@ -22,7 +22,12 @@ BuiltAvatar build_avatar(const Head& generic, const Markup& markup, const ImageR
   if (side_photo.width_px != markup.side.width_px || side_photo.height_px != markup.side.height_px)
     throw Error("side photo is " + std::to_string(side_photo.width_px) + "x" + std::to_string(side_photo.height_px) +
                 " but the mark-up says " + std::to_string(markup.side.width_px) + "x" + std::to_string(markup.side.height_px));
+  RbfOptions rbf = options.rbf;
+  TextureOptions texture = options.texture;
+  if (!rbf.cancel) rbf.cancel = options.cancel;
+  if (!texture.cancel) texture.cancel = options.cancel;
   BuiltAvatar out;
+  throw_if_cancelled(options.cancel, "the feature points");
   out.features = feature_points(markup, generic);
   {
     std::ostringstream os;
@@ -30,11 +35,12 @@ BuiltAvatar build_avatar(const Head& generic, const Markup& markup, const ImageR
        << out.features.projection.k_side_to_front << ", " << out.features.projection.scale * 1000.0f << " mm per front pixel";
     say(progress, os.str());
   }
-  Conformed c = conform(generic, out.features.head_space, options.rbf);
+  throw_if_cancelled(options.cancel, "the RBF conformance");
+  Conformed c = conform(generic, out.features.head_space, rbf);
   say(progress, "conformed: " + std::to_string(c.field.centre_count()) + " RBF centres (39 FDPs + 4 neck ring), " +
                     std::to_string(c.head.part(Part::Skin).mesh.positions.size()) + " skin vertices moved");
   out.head = std::move(c.head);
-  out.head.texture = pelted_texture(out.head, generic, front_photo, side_photo, out.features.projection, options.texture);
+  out.head.texture = pelted_texture(out.head, generic, front_photo, side_photo, out.features.projection, texture);
   say(progress, "texture: " + std::to_string(out.head.texture.width_px) + "x" + std::to_string(out.head.texture.height_px) +
                     " pelted from front and side");
   return out;
@@ -59,8 +65,10 @@ BuiltAvatar build_avatar_package(const BuildFiles& files, const BuildOptions& op
   say(progress, "photos: " + files.front.string() + ", " + files.side.string() + " (" + markup.colour_space + " -> " +
                     cfg.working_space() + ")");
   say(progress, "generic head: generating");
+  throw_if_cancelled(options.cancel, "the generic head");
   const Head generic = generate_generic_head();
   BuiltAvatar built = build_avatar(generic, markup, front, side, options, progress);
+  throw_if_cancelled(options.cancel, "the package");
   PackageInfo info;
   info.name = files.name;
   info.texture_colour_space = cfg.working_space();

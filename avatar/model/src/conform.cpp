@@ -72,7 +72,11 @@ Conformed conform(const Head& generic, const std::map<std::string, glm::vec3>& t
   }
   Conformed out{generic, RbfField::fit(centres, disp, options)};
   Head& h = out.head;
-  for (auto& p : h.part(Part::Skin).mesh.positions) p += out.field.displacement(p);
+  auto& skin = h.part(Part::Skin).mesh.positions;
+  for (size_t i = 0; i < skin.size(); ++i) {
+    if (i % 4096 == 0) throw_if_cancelled(options.cancel, "the RBF conformance");
+    skin[i] += out.field.displacement(skin[i]);
+  }
   auto translate = [&](Part part, glm::vec3 t) {
     for (auto& p : h.part(part).mesh.positions) p += t;
   };

@@ -50,6 +50,7 @@ ImageRGBA pelted_texture(const Head& conformed, const Head& generic, const Image
                              const ImageRGBA& side_photo, const PhotoProjection& pr, const TextureOptions& o) {
   if (front_photo.empty() || side_photo.empty()) throw Error("pelted texture: a photo is empty");
   if (conformed.parts.size() != generic.parts.size()) throw Error("pelted texture: conformed and generic heads differ");
+  throw_if_cancelled(o.cancel, "the pelted texture");
   render::Renderer r(o.size_px, o.size_px);
   const uint32_t t_front = r.add_texture(front_photo), t_side = r.add_texture(side_photo);
   const uint32_t t_body = r.add_texture(generic.texture);
@@ -110,13 +111,19 @@ ImageRGBA pelted_texture(const Head& conformed, const Head& generic, const Image
   // draw over, since the two eyeballs share one island of the texture.
   std::vector<render::DrawItem> photo_items = draw(&Pass::front, t_front, render::Blend::Additive);
   for (auto& it : draw(&Pass::side, t_side, render::Blend::Additive)) photo_items.push_back(it);
+  throw_if_cancelled(o.cancel, "the pelted texture");
   const ImageRGBA photo = r.render(photo_items, cam);
+  throw_if_cancelled(o.cancel, "the pelted texture");
   const ImageRGBA body = r.render(draw(&Pass::body, t_body, render::Blend::Over), cam);
+  throw_if_cancelled(o.cancel, "the pelted texture");
   const ImageRGBA weight = r.render(draw(&Pass::weight, 0, render::Blend::Over), cam);
+  throw_if_cancelled(o.cancel, "the pelted texture");
+  constexpr size_t kTexelsPerCheck = size_t{1} << 18;
 
   // Gain-match the body texture to the photo where they meet.
   glm::dvec3 sum_photo(0), sum_body(0);
   for (size_t i = 0; i < weight.pixels.size(); i += 4) {
+    if (i % (4 * kTexelsPerCheck) == 0) throw_if_cancelled(o.cancel, "the pelted texture");
     const float w = weight.pixels[i], a = weight.pixels[i + 3];
     if (a < 0.5f || w <= 0.05f || w >= 0.95f) continue;
     for (int c = 0; c < 3; ++c) {
@@ -135,6 +142,7 @@ ImageRGBA pelted_texture(const Head& conformed, const Head& generic, const Image
     cv::resize(src, dst, dst.size(), 0, 0, cv::INTER_AREA);
   }
   for (size_t i = 0; i < out.pixels.size(); i += 4) {
+    if (i % (4 * kTexelsPerCheck) == 0) throw_if_cancelled(o.cancel, "the pelted texture");
     if (weight.pixels[i + 3] < 0.5f) continue;  // gutter: keep the body texture there
     if (weight.pixels[i + 1] < 0.5f) {             // eyes, teeth, tongue: the body texture as it is
       for (int c = 0; c < 3; ++c) out.pixels[i + c] = body.pixels[i + c];

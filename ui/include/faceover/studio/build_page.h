@@ -1,7 +1,8 @@
 // faceover/studio/build_page.h — screen 2: the avatar build (paper §2.2–2.3). Runs
 // faceover::model::build_avatar_package from the saved mark-up and its photos on a
 // worker thread, with a progress bar driven by the pipeline's stage lines and a Cancel
-// that stops it at the next stage; the result is built into a private staging folder,
+// that the long stages poll inside (model/cancel.h: the RBF conformance every few
+// thousand vertices, the pelted texture between renders); the result is built into a private staging folder,
 // shown as a rotatable render (AvatarPreview) and written where the operator chooses
 // by save_package() (files copied, manifest last, so a folder with a manifest is whole).
 //
@@ -52,6 +53,8 @@ class BuildPage : public QWidget {
 
  signals:
   void status(const QString& message);
+  /// One line of the pipeline's progress, as it arrives (the log shows them).
+  void progress_line(const QString& line);
   /// Started, finished (ok / not) or cancelled.
   void build_finished(bool ok);
   /// A package was saved (the monitor can preview it).

@@ -10,12 +10,18 @@
 #include <QString>
 #include <QWidget>
 
+#include <cstddef>
 #include <deque>
 #include <vector>
 
 #include "faceover/anim/au_overrides.h"
 
 namespace faceover::studio {
+
+/// Colour k of the screens' palette (eight, repeating).
+QColor series_colour(std::size_t k);
+/// The colour AU `facs` (2, 4, 6, 9, 12, 16, 20, 26) is drawn in on every screen.
+QColor au_colour(int facs);
 
 /// A strip chart of the last `capacity` samples of one or more series, newest at the
 /// right. A series may carry a threshold drawn as a dashed line of the same colour.

@@ -25,6 +25,10 @@ using Progress = std::function<void(const std::string& line)>;
 struct BuildOptions {
   RbfOptions rbf;
   TextureOptions texture;
+  /// Polled between stages and, through rbf.cancel and texture.cancel (set from it when
+  /// they are empty), inside the long ones; true stops the build with BuildCancelled
+  /// (cancel.h) and build_avatar_package writes nothing.
+  CancelCheck cancel;
 };
 
 struct BuiltAvatar {

@@ -29,6 +29,7 @@
 #include <Eigen/Core>
 #include <glm/glm.hpp>
 
+#include "faceover/model/cancel.h"
 #include "faceover/model/head.h"
 
 namespace faceover::model {
@@ -41,6 +42,7 @@ enum class RbfKernel : uint32_t {
 struct RbfOptions {
   RbfKernel kernel = RbfKernel::Triharmonic;
   double regularisation = 0.0;  ///< lambda on the kernel diagonal (m^3 or m); 0 = exact
+  CancelCheck cancel;           ///< conform(): polled every few thousand vertices (cancel.h)
 };
 
 /// A fitted vector displacement field.

@@ -30,6 +30,7 @@
 #include <string>
 
 #include "faceover/colour/colour.h"
+#include "faceover/model/cancel.h"
 #include "faceover/model/features.h"
 #include "faceover/model/head.h"
 #include "faceover/render/renderer.h"
@@ -43,6 +44,7 @@ struct TextureOptions {
   float band_rad = 0.35f;      ///< 20 degrees wide alpha band centred on the boundary
   float neck_blend_top_y = -0.125f;     ///< generic-head y (m) above which the photo is used fully
   float neck_blend_bottom_y = -0.175f;  ///< ... below which only the body texture is used
+  CancelCheck cancel;  ///< pelted_texture(): polled between renders and every ~256k texels (cancel.h)
 };
 
 /// The front weight for a point at cylindrical angle `angle_rad` (see file comment).
