@@ -43,6 +43,7 @@ pkg_check_modules(LIBLO REQUIRED IMPORTED_TARGET liblo)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(GLESV2 REQUIRED IMPORTED_TARGET glesv2)
 find_package(assimp REQUIRED CONFIG)
+find_package(meshoptimizer 0.18 REQUIRED CONFIG)  # the avatar's lighter live mesh (render/simplify.h)
 
 # ---------------------------------------------------------------------------
 # Project-wide compile settings, applied per target so imported targets stay clean.

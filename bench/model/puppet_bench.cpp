@@ -3,6 +3,7 @@
 // Numbers and the command: docs/performance.md "Puppetry and avatar render".
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <filesystem>
 
 #include <benchmark/benchmark.h>
@@ -15,6 +16,12 @@
 namespace {
 
 using namespace faceover;
+
+double process_cpu_us() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) * 1e-3;
+}
 
 const model::Head& head() {
   static const model::Head h = model::generate_generic_head();
@@ -77,12 +84,19 @@ void BM_DeformPerTick(benchmark::State& state) {
 }
 BENCHMARK(BM_DeformPerTick)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
-// The whole frame the player renders (head 1.15 x frame height), supersample 2 (the
-// live layer's default antialiasing) and 1.
+// The whole frame the player renders (head 1.15 x frame height), antialias 2 (the live
+// layer's default) and 1, by CPU supersampling into RGBA32F (method 1, the old live
+// route and the texture bakes') and by GL 4x multisampling into RGBA16F read back as
+// half (method 2, the live layer's route), in the same run. all_threads_cpu_us is the
+// CPU of every thread (llvmpipe's rasteriser threads included) per frame.
 void BM_RenderFrame(benchmark::State& state) {
-  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1)), ss = static_cast<int>(state.range(2));
+  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1)), aa = static_cast<int>(state.range(2));
+  const auto method = static_cast<render::Antialiasing>(state.range(3));
+  const render::TargetOptions options{aa, method,
+                                      method == render::Antialiasing::Multisample ? render::Precision::Half
+                                                                                  : render::Precision::Float32};
   puppet::Deformer deformer(head(), weights(puppet::WeightMethod::Smooth));
-  render::Renderer renderer(w, h, ss);
+  render::Renderer renderer(w, h, options);
   model::AvatarView view(renderer, deformer.posed());
   const float height = (head().y_max - head().y_min) * 1.15f;
   const glm::vec3 target(0.0f, 0.5f * (head().y_min + head().y_max), 0.0f);
@@ -90,13 +104,27 @@ void BM_RenderFrame(benchmark::State& state) {
                                                   static_cast<float>(w) / static_cast<float>(h), 0.1f, 5.0f);
   const render::Lighting lighting;
   int tick = 0;
+  double draw = 0, resolve = 0, readback = 0;
+  const double cpu0 = process_cpu_us();
   for (auto _ : state) {
     deformer.deform(pose_at(deformer.fapu(), tick++));
-    benchmark::DoNotOptimize(view.render(camera, glm::mat4(1.0f), lighting));
+    benchmark::DoNotOptimize(renderer.render_pixels(view.draw_items(), camera, glm::vec4(0.0f), lighting));
+    const render::RenderTimes t = renderer.last_times();
+    draw += t.draw_us;
+    resolve += t.resolve_us;
+    readback += t.readback_us;
   }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["all_threads_cpu_us"] = (process_cpu_us() - cpu0) / n;
+  state.counters["draw_us"] = draw / n;
+  state.counters["resolve_us"] = resolve / n;
+  state.counters["readback_us"] = readback / n;
+  state.SetLabel(method == render::Antialiasing::Multisample ? "msaa+half" : "supersample+float");
 }
-BENCHMARK(BM_RenderFrame)->Args({1280, 720, 2})->Args({1280, 720, 1})->Args({1920, 1080, 2})->Args({1920, 1080, 1})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderFrame)
+    ->Args({1280, 720, 2, 1})->Args({1280, 720, 2, 2})->Args({1280, 720, 1, 2})
+    ->Args({1920, 1080, 2, 1})->Args({1920, 1080, 2, 2})->Args({1920, 1080, 1, 2})
+    ->MinTime(2.0)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Crease metric (reported as counters, not timed): the displacement field's discrete
 // Laplacian |d_v - mean(d_neighbours)| over the face's skin vertices (in front, from the

@@ -1,5 +1,6 @@
 // The avatar layer, stage by stage, beside a full-frame RGBA-float memcpy measured in
-// the same run: render (GL draw + readback + antialiasing filter, on the render thread),
+// the same run: render (GL draw, multisample resolve and half readback, on the render
+// thread, each also timed alone),
 // the covered-rectangle scan, the layer write (float or half, with the key gain), and
 // the layer clear (none with a 1.1 data window; the whole frame for a 1.0 host). The
 // colour stage is absent per frame by design: the texture is converted into the working
@@ -47,7 +48,7 @@ void BM_AvatarStages(benchmark::State& state) {
   faceover::anim::FapFrame frame;
   frame.fap[47] = 3000;  // a little pitch and yaw, as a live head has
   frame.fap[48] = -5000;
-  double render = 0, scan = 0, write = 0, clear = 0, deform = 0, covered = 0;
+  double render = 0, draw = 0, resolve = 0, readback = 0, scan = 0, write = 0, clear = 0, deform = 0, covered = 0;
   (void)avatar.render(frame, settings, {});  // load and open the context outside the timing
   const double cpu0 = process_cpu_us();
   for (auto _ : state) {
@@ -58,14 +59,16 @@ void BM_AvatarStages(benchmark::State& state) {
     const auto t1 = Clock::now();
     AvatarTile tile = avatar.render(frame, settings, {});
     const auto t2 = Clock::now();
-    const cv::Mat all(tile.image.height_px, tile.image.width_px, CV_32FC4, tile.image.pixels.data());
-    canvas.put(all(tile.tight), tile.origin + tile.tight.tl(), 1.0f);
+    canvas.put(tile.image(tile.tight), tile.origin + tile.tight.tl(), 1.0f);
     canvas.finish();
     const auto t3 = Clock::now();
     clear += us(t0, t1);
     write += us(t2, t3);
     deform += tile.times.deform_us;
     render += tile.times.render_us;
+    draw += tile.times.draw_us;
+    resolve += tile.times.resolve_us;
+    readback += tile.times.readback_us;
     scan += tile.times.scan_us;
     covered += static_cast<double>(layer.data_width) * layer.data_height / (static_cast<double>(w) * h);
     benchmark::DoNotOptimize(pixels.data());
@@ -74,10 +77,16 @@ void BM_AvatarStages(benchmark::State& state) {
   state.counters["all_threads_cpu_us"] = (process_cpu_us() - cpu0) / n;
   state.counters["deform_us"] = deform / n;
   state.counters["render_us"] = render / n;
+  state.counters["draw_us"] = draw / n;
+  state.counters["resolve_us"] = resolve / n;
+  state.counters["readback_us"] = readback / n;
   state.counters["scan_us"] = scan / n;
   state.counters["write_us"] = write / n;
   state.counters["clear_us"] = clear / n;
   state.counters["window_frac"] = covered / n;
+  const auto asset = load_avatar("", "faceover://default", "", "");
+  state.counters["live_triangles"] = static_cast<double>(asset->live_triangles);
+  state.counters["triangles"] = static_cast<double>(asset->triangles);
 }
 
 // The same with a 1.0 host: no data window, every pixel cleared and written.

@@ -11,6 +11,7 @@
 #include "faceover/model/view.h"
 #include "faceover/puppet/deformer.h"
 #include "faceover/puppet/pose.h"
+#include "faceover/render/simplify.h"
 #include "faceover/support/error.h"
 #include "render_thread.h"
 
@@ -20,6 +21,14 @@ namespace {
 double since_us(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
 }
+
+// llvmpipe's cost is per triangle far more than per pixel at broadcast sizes (the
+// 90 000-triangle generic head costs 6 ms of CPU at 5 % of the frame height): the live
+// layer draws a quarter of the triangles, never further than 0.25 mm (well under a
+// pixel of a head filling the frame's height at 1080p) from the dense surface; the
+// openings' borders are kept exactly (render/simplify.h).
+constexpr float kLiveTriangleFraction = 0.25f;
+constexpr float kLiveMaxError_m = 0.00025f;
 
 // The embedded generic head's texture is painted in the default config's scene-linear
 // space (docs/modelling.md).
@@ -65,6 +74,12 @@ std::shared_ptr<AvatarAsset> make_asset(std::string name, model::Head head, pupp
     config.processor(texture_space, working).apply(t.pixels.data(), t.width_px, t.height_px, 4);
   }
   asset->geometry = measure_head(asset->head);
+  for (const model::HeadPart& part : asset->head.parts) {
+    asset->live_indices.push_back(
+        render::simplify(part.mesh, kLiveTriangleFraction, kLiveMaxError_m, asset->name).indices);
+    asset->triangles += part.mesh.indices.size() / 3;
+    asset->live_triangles += asset->live_indices.back().size() / 3;
+  }
   return asset;
 }
 
@@ -106,7 +121,11 @@ struct AvatarLayer::State {
     view.reset();
     if (!renderer || size != target || ss != supersample) {
       renderer.reset();
-      renderer = std::make_unique<render::Renderer>(size.width, size.height, ss);
+      // GL multisampling (ss x ss samples, capped at the driver's maximum) resolved on
+      // the GPU and a half target read back as half: no CPU filter, no float pass.
+      renderer = std::make_unique<render::Renderer>(
+          size.width, size.height,
+          render::TargetOptions{ss, render::Antialiasing::Multisample, render::Precision::Half});
       target = size;
       supersample = ss;
     }
@@ -178,19 +197,27 @@ AvatarTile AvatarLayer::render(const anim::FapFrame& frame, const Settings& sett
     // The head is closed towards the camera: culling what faces away saves the
     // rasteriser a third of its work.
     std::vector<render::DrawItem> items = s->view->draw_items(model);
-    for (auto& item : items) item.cull_back_faces = settings.cull_back_faces;
-    tile.image = s->renderer->render(items, crop(framing, covered).camera, glm::vec4(0.0f), light);
+    for (size_t k = 0; k < items.size(); ++k) {
+      items[k].cull_back_faces = settings.cull_back_faces;
+      if (k < s->asset->live_indices.size()) items[k].indices = &s->asset->live_indices[k];
+    }
+    tile.image = s->renderer->render_pixels(items, crop(framing, covered).camera, glm::vec4(0.0f), light);
     tile.times.render_us = since_us(t1);
+    const render::RenderTimes rt = s->renderer->last_times();
+    tile.times.draw_us = rt.draw_us;
+    tile.times.resolve_us = rt.resolve_us;
+    tile.times.readback_us = rt.readback_us;
     tile.origin = covered.tl();
   });
   const auto t2 = std::chrono::steady_clock::now();
   // The part of the tile the head covers: the data window need hold no more.
-  const ImageRGBA& im = tile.image;
-  int x0 = im.width_px, y0 = im.height_px, x1 = -1, y1 = -1;
-  for (int y = 0; y < im.height_px; ++y) {
-    const float* row = im.at(0, y);
-    for (int x = 0; x < im.width_px; ++x)
-      if (row[4 * x + 3] != 0.0f) {
+  // Half floats: any bit set but the sign is a non-zero alpha.
+  const cv::Mat& im = tile.image;
+  int x0 = im.cols, y0 = im.rows, x1 = -1, y1 = -1;
+  for (int y = 0; y < im.rows; ++y) {
+    const uint16_t* row = im.ptr<uint16_t>(y);
+    for (int x = 0; x < im.cols; ++x)
+      if ((row[4 * x + 3] & 0x7fffu) != 0) {
         x0 = std::min(x0, x);
         x1 = std::max(x1, x);
         y0 = std::min(y0, y);

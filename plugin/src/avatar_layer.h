@@ -32,6 +32,10 @@ struct AvatarAsset {
   model::Head head;          ///< rest pose; texture in the working space
   puppet::PuppetryWeights weights;  ///< how the skin follows the FDPs (paper §3.2.5)
   HeadGeometry geometry;
+  /// Per part of `head`, the triangles the live layer draws: the dense mesh simplified
+  /// onto its own vertices (render::simplify), deformed and shaded from the dense mesh.
+  std::vector<std::vector<uint32_t>> live_indices;
+  size_t triangles = 0, live_triangles = 0;  ///< dense and drawn, all parts
 };
 
 /// Loads the avatar package in `dir` ("" = the embedded generic head) with its texture
@@ -42,18 +46,22 @@ struct AvatarAsset {
 std::shared_ptr<const AvatarAsset> load_avatar(const std::string& dir, const std::string& ocio_config,
                                                const std::string& working_space, const std::string& weights);
 
-/// One rendered avatar tile: premultiplied linear RGBA in the working space, at
-/// `origin` in the frame (the tile may extend past the frame's edges), with alpha =
-/// coverage; `tight` is the part of the tile with non-zero alpha (tile coordinates).
+/// One rendered avatar tile: premultiplied linear RGBA in the working space as half
+/// floats (CV_16FC4, rows top first, as the renderer read it back), at `origin` in the
+/// frame (the tile may extend past the frame's edges), with alpha = coverage; `tight`
+/// is the part of the tile with non-zero alpha (tile coordinates).
 struct AvatarTile {
-  ImageRGBA image;
+  cv::Mat image;
   cv::Point origin;
   cv::Rect tight;
   /// Where the time went, microseconds (for bench_plugin and the debug log).
   struct Times {
-    double deform_us = 0;  ///< FAPs -> vertex positions (puppet::Deformer)
-    double render_us = 0;  ///< GL draw, readback and the antialiasing filter
-    double scan_us = 0;    ///< finding the covered rectangle
+    double deform_us = 0;    ///< FAPs -> vertex positions (puppet::Deformer) and the framing
+    double render_us = 0;    ///< all of the renderer's work: the three below and the rest
+    double draw_us = 0;      ///< GL clear, vertex uploads and draw until the rasteriser is done
+    double resolve_us = 0;   ///< the multisample resolve (glBlitFramebuffer)
+    double readback_us = 0;  ///< glReadPixels of the half target and the row flip
+    double scan_us = 0;      ///< finding the covered rectangle
   } times;
 };
 

@@ -38,7 +38,7 @@ void LayerCanvas::reset() {
 }
 
 void LayerCanvas::put(const cv::Mat& rgba, cv::Point origin, float gain) {
-  CV_Assert(rgba.type() == CV_32FC4);
+  CV_Assert(rgba.type() == CV_32FC4 || rgba.type() == CV_16FC4);
   const cv::Rect bounds(0, 0, static_cast<int>(layer_.width), static_cast<int>(layer_.height));
   const cv::Rect dst = cv::Rect(origin, rgba.size()) & bounds;
   if (dst.empty()) return;
@@ -50,18 +50,22 @@ void LayerCanvas::put(const cv::Mat& rgba, cv::Point origin, float gain) {
 void LayerCanvas::finish() {
   if (pending_.size() == 1) {
     cv::Mat dst = view(pending_[0].rect);
-    pending_[0].src.convertTo(dst, dst.depth(), pending_[0].gain);
+    const Pending& p = pending_[0];
+    // A half tile into a half layer at unit gain is a plain copy.
+    if (p.gain == 1.0f && p.src.type() == dst.type()) p.src.copyTo(dst);
+    else p.src.convertTo(dst, dst.depth(), p.gain);
   } else if (pending_.size() > 1) {
     // The union has pixels no tile covers, which must read as transparent, and tiles
     // may overlap: clear it, then lay each tile over what is there (premultiplied over).
     if (data_window_) view(union_).setTo(cv::Scalar::all(0));
     for (const Pending& p : pending_) {
       cv::Mat dst = view(p.rect);
-      cv::Mat under;
+      cv::Mat under, src;
       dst.convertTo(under, CV_32F);
+      p.src.convertTo(src, CV_32F);
       for (int y = 0; y < under.rows; ++y) {
         float* d = under.ptr<float>(y);
-        const float* s = p.src.ptr<float>(y);
+        const float* s = src.ptr<float>(y);
         for (int x = 0; x < 4 * under.cols; x += 4) {
           const float keep = 1.0f - s[x + 3] * p.gain;
           for (int c = 0; c < 4; ++c) d[x + c] = s[x + c] * p.gain + d[x + c] * keep;

@@ -34,7 +34,7 @@ class LayerCanvas {
   /// Makes the layer fully transparent: an empty data window (1.1) or every pixel
   /// cleared (1.0).
   void reset();
-  /// Queues `rgba` (CV_32FC4, premultiplied; it must stay valid until finish()) with
+  /// Queues `rgba` (CV_32FC4 or CV_16FC4, premultiplied; it must stay valid until finish()) with
   /// its top-left corner at `origin` in the layer, every channel multiplied by `gain`;
   /// what falls outside the layer is dropped. A later tile goes over an earlier one.
   void put(const cv::Mat& rgba, cv::Point origin, float gain = 1.0f);

@@ -80,7 +80,8 @@ const VspParamInfo kParams[kParamCount] = {
    "The avatar's alpha is its antialiased coverage times this gain, 0..1 (premultiplied: colour scales with it).",
    0, 1, 1, "", 0, 0},
   {kSize, VSP_PARAM_INT, "antialias", "Antialiasing",
-   "Supersampling factor per axis for the avatar's silhouette, 1 (off)..4.", 1, 4, 2, "", 0, 0},
+   "Antialiasing of the avatar's silhouette: n x n GL multisamples per pixel (capped at the driver's "
+   "maximum, 4 on llvmpipe), 1 (off)..4.", 1, 4, 2, "", 0, 0},
   {kSize, VSP_PARAM_STRING, "weights", "Puppetry weights",
    "How skin vertices follow the FDPs: smooth (barycentric weights diffused along the mesh, no creases) or "
    "barycentric (the paper's §3.2.5, three FDPs per vertex).",

@@ -230,8 +230,7 @@ struct Pipeline::Impl {
                                       : glm::vec2(0.0f);
     avatar_tile = avatar->render(f, s, offset);
     if (avatar_tile.tight.empty()) return;
-    const cv::Mat all(avatar_tile.image.height_px, avatar_tile.image.width_px, CV_32FC4, avatar_tile.image.pixels.data());
-    canvas.put(all(avatar_tile.tight), avatar_tile.origin + avatar_tile.tight.tl(), static_cast<float>(s.key_gain));
+    canvas.put(avatar_tile.image(avatar_tile.tight), avatar_tile.origin + avatar_tile.tight.tl(), static_cast<float>(s.key_gain));
   }
 
   cv::Mat feedback_rgba;

@@ -87,7 +87,11 @@ std::vector<PlayedFrame> play_fap(const model::AvatarPackage& package, const std
   model::Head head = package.head;
   head.texture = model::texture_in_working_space(head.texture, package.info.texture_colour_space, config, working);
   Deformer deformer(head, package_weights(package, options.method));
-  render::Renderer renderer(options.width_px, options.height_px, options.supersample);
+  // The live layer's antialiasing (GL multisampling); float precision, as the EXR
+  // writer rounds to half itself.
+  render::Renderer renderer(options.width_px, options.height_px,
+                            render::TargetOptions{options.supersample, render::Antialiasing::Multisample,
+                                                  render::Precision::Float32});
   model::AvatarView view(renderer, deformer.posed());
   const float height = (head.y_max - head.y_min) * 1.15f;
   const glm::vec3 target(0.0f, 0.5f * (head.y_min + head.y_max), 0.0f);

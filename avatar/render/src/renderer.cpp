@@ -3,6 +3,7 @@
 #include "faceover/render/renderer.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -128,34 +129,77 @@ void main() {
 }  // namespace
 
 struct Renderer::Impl {
-  int width = 0, height = 0, supersample = 1;
+  int width = 0, height = 0;
+  TargetOptions options;
+  int samples = 1;             // multisample count of ms_fbo (1 = no multisampling)
   int view_w = 0, view_h = 0;  // set_viewport; the full size by default
   GlContext context;
-  GLuint fbo = 0, colour_rb = 0, depth_rb = 0, program = 0, vao = 0;
+  // fbo is what is read back (single-sampled; supersample x the size for Supersample);
+  // ms_fbo, when multisampling, is what is drawn into and resolved into fbo.
+  GLuint fbo = 0, colour_rb = 0, depth_rb = 0;
+  GLuint ms_fbo = 0, ms_colour_rb = 0, ms_depth_rb = 0;
+  GLuint program = 0, vao = 0;
   GLuint vbo[4] = {0, 0, 0, 0};
   GLuint ibo = 0;
   GLint u_mvp = -1, u_nmat = -1, u_tex = -1, u_has_tex = -1, u_lit = -1;
   GLint u_key_dir = -1, u_key_colour = -1, u_fill_dir = -1, u_fill_colour = -1, u_ambient = -1;
+  GLenum read_type = GL_FLOAT;  // what glReadPixels reads fbo as
   std::map<uint32_t, GLuint> textures;
   uint32_t next_texture = 1;
+  std::vector<uint8_t> readback;  // bottom row first, as GL returns it
+  cv::Mat pixels;                 // rows top first: what render_pixels returns
+  RenderTimes times;
+
+  [[nodiscard]] int scale() const { return options.method == Antialiasing::Supersample ? options.antialias : 1; }
+
+  static GLuint attach(GLenum attachment, GLenum format, int samples, int w, int h) {
+    GLuint rb = 0;
+    glGenRenderbuffers(1, &rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, rb);
+    if (samples > 1) glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, format, w, h);
+    else glRenderbufferStorage(GL_RENDERBUFFER, format, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, attachment, GL_RENDERBUFFER, rb);
+    return rb;
+  }
 
   void create_targets() {
     const char* ext = reinterpret_cast<const char*>(glGetString(GL_EXTENSIONS));
     if (!ext || !std::strstr(ext, "GL_EXT_color_buffer_float"))
       throw Error("render: GL_EXT_color_buffer_float is missing (float render targets are required)");
-    const int w = width * supersample, h = height * supersample;
+    const GLenum colour_format = options.precision == Precision::Half ? GL_RGBA16F : GL_RGBA32F;
+    const int w = width * scale(), h = height * scale();
     glGenFramebuffers(1, &fbo);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-    glGenRenderbuffers(1, &colour_rb);
-    glBindRenderbuffer(GL_RENDERBUFFER, colour_rb);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA32F, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_rb);
-    glGenRenderbuffers(1, &depth_rb);
-    glBindRenderbuffer(GL_RENDERBUFFER, depth_rb);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      throw Error("render: the float framebuffer is incomplete");
+    colour_rb = attach(GL_COLOR_ATTACHMENT0, colour_format, 1, w, h);
+    if (options.method == Antialiasing::Multisample && options.antialias > 1) {
+      GLint max_samples = 1;
+      glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+      samples = std::max(1, std::min(options.antialias * options.antialias, static_cast<int>(max_samples)));
+    }
+    if (samples > 1) {
+      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        throw Error("render: the float resolve framebuffer is incomplete");
+      glGenFramebuffers(1, &ms_fbo);
+      glBindFramebuffer(GL_FRAMEBUFFER, ms_fbo);
+      ms_colour_rb = attach(GL_COLOR_ATTACHMENT0, colour_format, samples, w, h);
+      ms_depth_rb = attach(GL_DEPTH_ATTACHMENT, GL_DEPTH_COMPONENT24, samples, w, h);
+      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        throw Error("render: the " + std::to_string(samples) + "x multisample float framebuffer is incomplete");
+    } else {
+      depth_rb = attach(GL_DEPTH_ATTACHMENT, GL_DEPTH_COMPONENT24, 1, w, h);
+      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        throw Error("render: the float framebuffer is incomplete");
+    }
+    // A half target is read back as half when the driver offers that pair (besides
+    // RGBA/FLOAT, which every float target allows): half the bytes, no conversion.
+    if (options.precision == Precision::Half) {
+      glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+      GLint read_format = 0, type = 0;
+      glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_FORMAT, &read_format);
+      glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_TYPE, &type);
+      read_type = read_format == GL_RGBA && type == GL_HALF_FLOAT ? GL_HALF_FLOAT : GL_FLOAT;
+    }
+    check_gl("creating the render targets");
 
     program = link_program(kVertexShader, kFragmentShader);
     u_mvp = glGetUniformLocation(program, "u_mvp");
@@ -174,14 +218,21 @@ struct Renderer::Impl {
   }
 };
 
-Renderer::Renderer(int width_px, int height_px, int supersample) : impl_(std::make_unique<Impl>()) {
+Renderer::Renderer(int width_px, int height_px, int supersample)
+    : Renderer(width_px, height_px, TargetOptions{supersample, Antialiasing::Supersample, Precision::Float32}) {}
+
+Renderer::Renderer(int width_px, int height_px, const TargetOptions& options) : impl_(std::make_unique<Impl>()) {
   if (width_px <= 0 || height_px <= 0 || width_px > 8192 || height_px > 8192)
     throw Error("render: image size " + std::to_string(width_px) + "x" + std::to_string(height_px) +
                 " is out of range (1..8192)");
-  if (supersample < 1 || supersample > 4) throw Error("render: supersample must be 1..4");
+  if (options.antialias < 1 || options.antialias > 4) throw Error("render: antialias (supersample) must be 1..4");
+  if (options.method != Antialiasing::Supersample && options.method != Antialiasing::Multisample)
+    throw Error("render: unknown antialiasing method");
+  if (options.precision != Precision::Float32 && options.precision != Precision::Half)
+    throw Error("render: unknown precision");
   impl_->width = impl_->view_w = width_px;
   impl_->height = impl_->view_h = height_px;
-  impl_->supersample = supersample;
+  impl_->options = options;
   impl_->create_targets();
 }
 
@@ -192,9 +243,10 @@ Renderer::~Renderer() {
   glDeleteBuffers(1, &impl_->ibo);
   glDeleteVertexArrays(1, &impl_->vao);
   glDeleteProgram(impl_->program);
-  glDeleteRenderbuffers(1, &impl_->colour_rb);
-  glDeleteRenderbuffers(1, &impl_->depth_rb);
-  glDeleteFramebuffers(1, &impl_->fbo);
+  for (GLuint rb : {impl_->colour_rb, impl_->depth_rb, impl_->ms_colour_rb, impl_->ms_depth_rb})
+    if (rb) glDeleteRenderbuffers(1, &rb);
+  for (GLuint fb : {impl_->fbo, impl_->ms_fbo})
+    if (fb) glDeleteFramebuffers(1, &fb);
 }
 
 void Renderer::set_viewport(int width_px, int height_px) {
@@ -206,6 +258,8 @@ void Renderer::set_viewport(int width_px, int height_px) {
 }
 
 int Renderer::width_px() const { return impl_->width; }
+RenderTimes Renderer::last_times() const { return impl_->times; }
+int Renderer::samples() const { return impl_->samples; }
 int Renderer::height_px() const { return impl_->height; }
 
 std::string Renderer::gl_renderer() const {
@@ -260,10 +314,24 @@ void Renderer::remove_texture(uint32_t id) {
 
 ImageRGBA Renderer::render(const std::vector<DrawItem>& items, const Camera& camera, glm::vec4 clear,
                            const Lighting& lighting) {
+  const cv::Mat pixels = render_pixels(items, camera, clear, lighting);
+  ImageRGBA result(pixels.cols, pixels.rows);
+  cv::Mat out(pixels.rows, pixels.cols, CV_32FC4, result.pixels.data());
+  pixels.convertTo(out, CV_32F);
+  return result;
+}
+
+cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera& camera, glm::vec4 clear,
+                                const Lighting& lighting) {
+  using Clock = std::chrono::steady_clock;
+  const auto us = [](Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double, std::micro>(b - a).count();
+  };
   Impl& d = *impl_;
   d.context.make_current();
-  const int w = d.view_w * d.supersample, h = d.view_h * d.supersample;
-  glBindFramebuffer(GL_FRAMEBUFFER, d.fbo);
+  const auto t0 = Clock::now();
+  const int w = d.view_w * d.scale(), h = d.view_h * d.scale();
+  glBindFramebuffer(GL_FRAMEBUFFER, d.samples > 1 ? d.ms_fbo : d.fbo);
   glViewport(0, 0, w, h);
   glScissor(0, 0, w, h);  // the clear too stays inside the viewport
   glEnable(GL_SCISSOR_TEST);
@@ -289,7 +357,13 @@ ImageRGBA Renderer::render(const std::vector<DrawItem>& items, const Camera& cam
     if (!it.mesh) throw Error("render: draw item " + std::to_string(k) + " has no mesh");
     const Mesh& m = *it.mesh;
     m.validate("draw item " + std::to_string(k));
-    if (m.indices.empty()) continue;
+    const std::vector<uint32_t>& indices = it.indices ? *it.indices : m.indices;
+    if (it.indices) {
+      if (indices.size() % 3 != 0) throw Error("render: draw item " + std::to_string(k) + ": index override count is not a multiple of 3");
+      for (uint32_t i : indices)
+        if (i >= m.positions.size()) throw Error("render: draw item " + std::to_string(k) + ": index override out of range");
+    }
+    if (indices.empty()) continue;
     if (it.shading == Shading::Lambert && m.normals.empty())
       throw Error("render: draw item " + std::to_string(k) + " is lit but its mesh has no normals");
     GLuint tex = 0;
@@ -324,31 +398,48 @@ ImageRGBA Renderer::render(const std::vector<DrawItem>& items, const Camera& cam
     attrib(2, d.vbo[2], m.uvs.data(), m.uvs.size(), 2, glm::vec4(0));
     attrib(3, d.vbo[3], m.colours.data(), m.colours.size(), 4, glm::vec4(1));
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, d.ibo);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.indices.size() * sizeof(uint32_t)),
-                 m.indices.data(), GL_STREAM_DRAW);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(uint32_t)),
+                 indices.data(), GL_STREAM_DRAW);
 
     if (it.depth_test) glEnable(GL_DEPTH_TEST); else glDisable(GL_DEPTH_TEST);
     if (it.cull_back_faces) glEnable(GL_CULL_FACE); else glDisable(GL_CULL_FACE);
     if (it.blend == Blend::Additive) glBlendFunc(GL_ONE, GL_ONE);
     else glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(m.indices.size()), GL_UNSIGNED_INT, nullptr);
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices.size()), GL_UNSIGNED_INT, nullptr);
   }
-  std::vector<float> pixels(static_cast<size_t>(w) * h * 4);
+  glFinish();
+  const auto t1 = Clock::now();
+  if (d.samples > 1) {
+    // The resolve averages each pixel's samples: coverage-weighted colour and alpha.
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, d.ms_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, d.fbo);
+    glDisable(GL_SCISSOR_TEST);
+    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glFinish();
+  }
+  const auto t2 = Clock::now();
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, d.fbo);
+  const bool half = d.read_type == GL_HALF_FLOAT;
+  const size_t px_bytes = half ? 8 : 16;
+  d.readback.resize(static_cast<size_t>(w) * h * px_bytes);
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, pixels.data());
+  glReadPixels(0, 0, w, h, GL_RGBA, d.read_type, d.readback.data());
   check_gl("render");
 
-  // Flip to rows-top-first, then box-filter the supersampled target down.
-  cv::Mat full(h, w, CV_32FC4);
-  const size_t row = static_cast<size_t>(w) * 4;
-  for (int y = 0; y < h; ++y)
-    std::memcpy(full.ptr<float>(y), &pixels[static_cast<size_t>(h - 1 - y) * row], row * sizeof(float));
-  cv::Mat out = full;
-  if (d.supersample > 1) cv::resize(full, out, cv::Size(d.view_w, d.view_h), 0, 0, cv::INTER_AREA);
-  ImageRGBA result(d.view_w, d.view_h);
-  for (int y = 0; y < d.view_h; ++y)
-    std::memcpy(result.at(0, y), out.ptr<float>(y), static_cast<size_t>(d.view_w) * 4 * sizeof(float));
-  return result;
+  // GL's rows are bottom first; flip while copying out.
+  const cv::Mat gl_rows(h, w, half ? CV_16FC4 : CV_32FC4, d.readback.data());
+  cv::Mat full;
+  cv::flip(gl_rows, full, 0);
+  if (d.scale() > 1) {
+    if (full.depth() != CV_32F) full.convertTo(full, CV_32F);  // cv::resize has no half path
+    cv::Mat down;
+    cv::resize(full, down, cv::Size(d.view_w, d.view_h), 0, 0, cv::INTER_AREA);
+    full = down;
+  }
+  if (d.options.precision == Precision::Half && full.depth() != CV_16F) full.convertTo(d.pixels, CV_16F);
+  else d.pixels = full;
+  d.times = {us(t0, t1), us(t1, t2), us(t2, Clock::now())};
+  return d.pixels;
 }
 
 }  // namespace faceover::render

@@ -111,6 +111,62 @@ TEST(Renderer, SupersamplingAveragesEdgeCoverage) {
   EXPECT_NEAR(img.pixel(1, 0).a, 0.25f, 1e-6f);
 }
 
+TEST(Renderer, MultisamplingAntialiasesEdgesLikeSupersampling) {
+  // A slanted edge over a 32x32 target: multisampled coverage must be fractional along
+  // it and close to the 4x4-supersampled coverage (4 samples cannot match 16 exactly,
+  // so per pixel within 0.25 and the total area within 1 %).
+  Mesh tri;
+  tri.positions = {{0, 0, 0}, {1, 0, 0}, {0.2f, 1, 0}};
+  tri.colours.assign(3, glm::vec4(1));
+  tri.indices = {0, 1, 2};
+  Renderer ms(32, 32, TargetOptions{2, Antialiasing::Multisample, Precision::Float32});
+  Renderer ss(32, 32, 4);
+  EXPECT_EQ(ms.samples(), 4) << "llvmpipe offers 4 samples";
+  const ImageRGBA a = ms.render({unlit(&tri)}, Camera::plane(0, 1, 0, 1));
+  const ImageRGBA b = ss.render({unlit(&tri)}, Camera::plane(0, 1, 0, 1));
+  int partial = 0;
+  double area_ms = 0, area_ss = 0;
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x) {
+      const float am = a.pixel(x, y).a;
+      if (am > 0.05f && am < 0.95f) ++partial;
+      EXPECT_NEAR(am, b.pixel(x, y).a, 0.26f) << x << "," << y;
+      area_ms += am;
+      area_ss += b.pixel(x, y).a;
+    }
+  EXPECT_GE(partial, 32) << "the slanted edge has a partly covered pixel in each row";
+  EXPECT_NEAR(area_ms, area_ss, 0.01 * area_ss);
+  EXPECT_NEAR(area_ss, 0.5 * 32 * 32, 4.0);
+}
+
+TEST(Renderer, HalfTargetIsReadBackAsHalfWithinHalfPrecision) {
+  Mesh tri;
+  tri.positions = {{0, 0, 0}, {1, 0, 0}, {0.3f, 1, 0}};
+  tri.colours = {{0.2f, 0.4f, 3.0f, 1.0f}, {0.7f, 0.1f, 0.5f, 1.0f}, {0.05f, 0.9f, 1.5f, 1.0f}};
+  tri.indices = {0, 1, 2};
+  Renderer half(24, 16, TargetOptions{2, Antialiasing::Multisample, Precision::Half});
+  Renderer full(24, 16, TargetOptions{2, Antialiasing::Multisample, Precision::Float32});
+  const cv::Mat h = half.render_pixels({unlit(&tri)}, Camera::plane(0, 1, 0, 1));
+  ASSERT_EQ(h.type(), CV_16FC4);
+  ASSERT_EQ(h.size(), cv::Size(24, 16));
+  cv::Mat hf;
+  h.convertTo(hf, CV_32F);
+  const ImageRGBA f = full.render({unlit(&tri)}, Camera::plane(0, 1, 0, 1));
+  int covered = 0;
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 24; ++x)
+      for (int c = 0; c < 4; ++c) {
+        const float want = f.at(x, y)[c];
+        EXPECT_NEAR(hf.at<cv::Vec4f>(y, x)[c], want, 1e-3f + std::abs(want) * 2e-3f) << x << "," << y << " c" << c;
+        if (c == 3 && want > 0) ++covered;
+      }
+  EXPECT_GT(covered, 24 * 16 / 4);
+  // Rows top first in both: the triangle's apex (x 0.3, top) is in the top row only
+  // partly, its base fills the bottom row.
+  EXPECT_GT(hf.at<cv::Vec4f>(15, 12)[3], 0.99f);
+  EXPECT_EQ(hf.at<cv::Vec4f>(0, 23)[3], 0.0f);
+}
+
 TEST(Renderer, MalformedMeshesAndSizesAreRefusedWithTheField) {
   Mesh bad = quad(0, 0, 1, 1);
   bad.indices.push_back(7);

@@ -34,7 +34,9 @@ namespace faceover::puppet {
 struct PlayerOptions {
   int width_px = 1280;
   int height_px = 720;
-  int supersample = 2;  ///< antialiasing, as the live layer's default
+  /// Antialiasing samples per axis, GL multisampling as the live layer (2 = its
+  /// default: 4 samples per pixel).
+  int supersample = 2;
   WeightMethod method = kDefaultWeightMethod;
   render::Lighting lighting;            ///< studio defaults
   std::string ocio_config;              ///< "" = $OCIO or the default config

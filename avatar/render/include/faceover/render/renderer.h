@@ -16,8 +16,18 @@
 //     premultiplied by A, linear (whatever linear space the caller works in; the
 //     renderer never converts colour: textures are converted to the working space
 //     with faceover::colour before upload).
-//   - Antialiasing: `supersample` n renders n x n samples per pixel and box-filters
-//     them down (cv::INTER_AREA), so silhouettes and alpha are coverage-weighted.
+//   - Antialiasing, n samples per axis (n x n per pixel), either way coverage-weighted
+//     silhouettes and alpha:
+//       Antialiasing::Supersample renders at n times the size and box-filters down on
+//       the CPU (cv::INTER_AREA): every sample shaded, exact, n^2 times the work; what
+//       the texture bakes and previews use.
+//       Antialiasing::Multisample draws into a GL multisample renderbuffer of n^2
+//       samples (capped at the driver's GL_MAX_SAMPLES: 4 on llvmpipe) resolved with
+//       glBlitFramebuffer: coverage and depth per sample, shading once per pixel, no
+//       CPU filter; what the live layer uses.
+//   - Precision: Float32 renders into RGBA32F; Half into RGBA16F and reads it back as
+//     half floats directly when the driver's GL_IMPLEMENTATION_COLOR_READ_TYPE allows
+//     (llvmpipe does), else as floats converted on the CPU.
 //   - Texture coordinates: (0,0) is the bottom-left corner of a texture image, (1,1)
 //     the top-right (OpenGL convention); the renderer flips rows on upload.
 //   - Camera: OpenGL clip space, right-handed eye space looking down -z.
@@ -37,6 +47,7 @@
 #include <vector>
 
 #include <glm/glm.hpp>
+#include <opencv2/core.hpp>
 
 #include "faceover/support/image.h"
 
@@ -113,6 +124,31 @@ struct Lighting {
   void validate() const;
 };
 
+enum class Antialiasing : uint32_t {
+  Supersample = 1,  ///< render n times larger, box-filter down on the CPU
+  Multisample = 2,  ///< GL multisample renderbuffer, resolved by glBlitFramebuffer
+};
+
+enum class Precision : uint32_t {
+  Float32 = 1,  ///< RGBA32F target, float readback (texture bakes accumulate in it)
+  Half = 2,     ///< RGBA16F target, half readback (the live layer)
+};
+
+/// How a Renderer's target is made.
+struct TargetOptions {
+  int antialias = 1;  ///< samples per axis, 1..4 (1 = none)
+  Antialiasing method = Antialiasing::Supersample;
+  Precision precision = Precision::Float32;
+};
+
+/// Where the last render() spent its time, microseconds of wall time on the calling
+/// thread (the GL work is finished inside each stage: glFinish after the draw).
+struct RenderTimes {
+  double draw_us = 0;      ///< clear, uploads, draw calls, until the rasteriser is done
+  double resolve_us = 0;   ///< the multisample resolve (glBlitFramebuffer); 0 otherwise
+  double readback_us = 0;  ///< glReadPixels, the row flip, the supersample filter
+};
+
 /// One mesh to draw. The mesh (and the texture id) must stay valid during render().
 struct DrawItem {
   const Mesh* mesh = nullptr;
@@ -122,6 +158,10 @@ struct DrawItem {
   Blend blend = Blend::Over;
   bool depth_test = true;
   bool cull_back_faces = false;
+  /// When set, the triangles drawn instead of mesh->indices (into the same vertices):
+  /// a simplified mesh (render/simplify.h) drawn from the dense mesh's positions and
+  /// normals. Must stay valid during render().
+  const std::vector<uint32_t>* indices = nullptr;
 };
 
 class Renderer {
@@ -129,6 +169,8 @@ class Renderer {
   /// Opens an EGL display and a GLES 3 context with a `width_px` x `height_px` float
   /// target. `supersample` (1..4) renders at that multiple and box-filters down.
   Renderer(int width_px, int height_px, int supersample = 1);
+  /// The same with the antialiasing method and precision chosen (see TargetOptions).
+  Renderer(int width_px, int height_px, const TargetOptions& options);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
@@ -154,6 +196,15 @@ class Renderer {
   /// (premultiplied) and returns the pixels.
   ImageRGBA render(const std::vector<DrawItem>& items, const Camera& camera,
                    glm::vec4 clear = glm::vec4(0.0f), const Lighting& lighting = Lighting{});
+  /// The same, returning the pixels as they were read back, rows top first: CV_16FC4
+  /// for Precision::Half (no float conversion anywhere), CV_32FC4 for Float32. The
+  /// matrix is valid until the next render call (its buffer is reused).
+  cv::Mat render_pixels(const std::vector<DrawItem>& items, const Camera& camera,
+                        glm::vec4 clear = glm::vec4(0.0f), const Lighting& lighting = Lighting{});
+  /// The stages of the last render.
+  [[nodiscard]] RenderTimes last_times() const;
+  /// The multisample count in use (1 without multisampling).
+  [[nodiscard]] int samples() const;
 
   struct Impl;
 
