@@ -1,5 +1,7 @@
 #include "pipeline.h"
 
+#include <pthread.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -277,6 +279,12 @@ Pipeline::Pipeline(const VspInstanceDesc& desc, const Settings& settings, std::s
   }
   if (settings.camera_sync == "live")
     p.worker = std::thread([&p] {
+      // Named so an operator's `top -H` (and the two-actor test) can tell the plugin's
+      // threads apart: "fo-track-N", N counting the live pipelines of the process (threads
+      // this one starts, e.g. the decoder's, inherit the name: they work for this actor).
+      static std::atomic<unsigned> serial{0};
+      const std::string name = "fo-track-" + std::to_string(++serial % 10000);
+      pthread_setname_np(pthread_self(), name.c_str());
       // Nothing may escape a thread of the plugin's: an exception here would terminate
       // the host. The tick carries on without a face (tracked = 0).
       try {

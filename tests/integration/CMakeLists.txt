@@ -27,3 +27,14 @@ target_compile_definitions(integration_bad_input_catalogue_test PRIVATE
   FACEOVER_PLUGIN_PATH="$<TARGET_FILE:faceover_plugin>"
   ANIMATE_PATH="$<TARGET_FILE:faceover-animate>"
   TRACK_PATH="$<TARGET_FILE:faceover-track>")
+
+# Two actors (issue 15): two faceover instances in one vshost, each with its own camera
+# (two files; the fake GigE camera and a file), profile and .fap. Holds the GVCP lock.
+faceover_test(integration_vshost_two_actors_test
+  SOURCES vshost_two_actors_test.cpp
+  LIBS opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json
+  PROPERTIES RESOURCE_LOCK gvcp_discovery_port FIXTURES_REQUIRED test_footage)
+add_dependencies(integration_vshost_two_actors_test vshost faceover_plugin)
+target_compile_definitions(integration_vshost_two_actors_test PRIVATE
+  VSHOST_PATH="$<TARGET_FILE:vshost>"
+  FACEOVER_PLUGIN_PATH="$<TARGET_FILE:faceover_plugin>")

@@ -1,5 +1,7 @@
 #include "faceover/capture/capture_thread.h"
 
+#include <pthread.h>
+
 #include <exception>
 #include <utility>
 
@@ -62,7 +64,10 @@ void CaptureThread::start() {
     stats_.state = from_source_state(source_->state());
     stats_.source = source_->counters();
   }
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] {
+    pthread_setname_np(pthread_self(), "fo-capture");  // one per camera, in `top -H`
+    run();
+  });
 }
 
 void CaptureThread::stop() {
