@@ -1,5 +1,7 @@
 #include "pipeline.h"
 
+#include <pthread.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -115,7 +117,11 @@ struct Pipeline::Impl {
   void run_live() {
     using namespace std::chrono_literals;
     std::unique_ptr<faceover::capture::CaptureThread> capture;
-    faceover::capture::Backoff backoff(200ms, 5000ms);
+    // A camera that cannot be opened yet (absent at create, or failed) is retried at most
+    // 250 ms after each failed attempt; a GigE attempt itself takes ~1 s while the camera
+    // is absent, so one that appears is picked up within ~1.5 s (issue 15: 2 s). The
+    // capture source's own reconnect after a loss uses the same cap (OpenOptions).
+    faceover::capture::Backoff backoff(100ms, 250ms);
     const std::string spec = live_camera_spec(settings.camera);
     while (!stop) {
       if (!capture) {
@@ -272,6 +278,12 @@ Pipeline::Pipeline(const VspInstanceDesc& desc, const Settings& settings, std::s
   }
   if (settings.camera_sync == "live")
     p.worker = std::thread([&p] {
+      // Named so an operator's `top -H` (and the two-actor test) can tell the plugin's
+      // threads apart: "fo-track-N", N counting the live pipelines of the process (threads
+      // this one starts, e.g. the decoder's, inherit the name: they work for this actor).
+      static std::atomic<unsigned> serial{0};
+      const std::string name = "fo-track-" + std::to_string(++serial % 10000);
+      pthread_setname_np(pthread_self(), name.c_str());
       // Nothing may escape a thread of the plugin's: an exception here would terminate
       // the host. The tick carries on without a face (tracked = 0).
       try {

@@ -7,7 +7,6 @@
 //
 // FACEOVER_TEST_PLUGIN (environment) points the tests at another build of faceover.so,
 // so they can be run against an older plugin to see them fail.
-#include <dlfcn.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 #include <vsp/vsp_plugin.h>
@@ -18,42 +17,24 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "../tracker/capture/fake_gv_camera.h"
+#include "plugin_harness.h"
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
 namespace {
 
-std::mutex g_log_mutex;
-std::vector<std::string> g_log;
-void log_cb(VspHostContext, uint32_t, const char* msg) {
-  std::lock_guard<std::mutex> lock(g_log_mutex);
-  g_log.emplace_back(msg);
-}
-size_t count_logged(const std::string& s) {
-  std::lock_guard<std::mutex> lock(g_log_mutex);
-  size_t n = 0;
-  for (const auto& l : g_log)
-    if (l.find(s) != std::string::npos) ++n;
-  return n;
-}
-std::string log_text() {
-  std::lock_guard<std::mutex> lock(g_log_mutex);
-  std::string out;
-  for (const auto& l : g_log) out += l + "\n";
-  return out;
-}
-void clear_log() {
-  std::lock_guard<std::mutex> lock(g_log_mutex);
-  g_log.clear();
-}
+faceover::test::LogSink g_log;
+size_t count_logged(const std::string& s) { return g_log.count(s); }
+std::string log_text() { return g_log.text(); }
+void clear_log() { g_log.clear(); }
+const auto g_log_epoch = std::chrono::steady_clock::now();  // for the reconnect tests' time line
 
 const char* plugin_path() {
   const char* env = std::getenv("FACEOVER_TEST_PLUGIN");
@@ -83,7 +64,7 @@ std::string still_png() {
 constexpr uint32_t kW = 160, kH = 90;
 
 struct Plugin {
-  void* handle = nullptr;
+  faceover::test::PluginLibrary lib{plugin_path()};
   const VspPluginApi* api = nullptr;
   VspInstance inst = nullptr;
   VspResult created = VSP_ERR_INTERNAL;
@@ -93,11 +74,8 @@ struct Plugin {
 
   explicit Plugin(std::string ocio = "faceover://default", std::string working_space = "lin_rec709")
       : config(std::move(ocio)), working(std::move(working_space)) {
-    host = VspHostApi{sizeof(VspHostApi), VSP_ABI_VERSION, nullptr, "faults_test", config.c_str(), working.c_str(), log_cb};
-    handle = dlopen(plugin_path(), RTLD_NOW | RTLD_LOCAL);
-    if (!handle) return;
-    auto get = reinterpret_cast<VspGetApiFn>(dlsym(handle, VSP_ENTRY_SYMBOL));
-    if (!get || get(VSP_ABI_VERSION, &host, &api) != VSP_OK) {
+    host = faceover::test::host_api(g_log, "faults_test", config.c_str(), working.c_str());
+    if (!lib.get_api() || lib.get_api()(VSP_ABI_VERSION, &host, &api) != VSP_OK) {
       api = nullptr;
       return;
     }
@@ -109,16 +87,10 @@ struct Plugin {
       if (inst) api->destroy(inst);
       api->unload();
     }
-    if (handle) dlclose(handle);
   }
   VspResult set(const char* name, const std::string& value) {
-    for (uint32_t i = 0; i < api->param_count; ++i)
-      if (std::string(name) == api->params[i].name) {
-        const VspParamValue v{sizeof(VspParamValue), VSP_PARAM_STRING, 0, 0, value.c_str()};
-        return api->set_param(inst, i, &v);
-      }
-    ADD_FAILURE() << "no parameter " << name;
-    return VSP_ERR_INVALID_ARG;
+    const VspParamValue v = faceover::test::string_value(value.c_str());
+    return api->set_param(inst, faceover::test::param_index(*api, name), &v);
   }
   VspResult last_result = VSP_OK;
   VspFaceFrame tick(uint64_t n) {
@@ -235,43 +207,80 @@ TEST_F(PluginFaultsGige, LostCameraTakesTheFeedbackPictureOffTheAir) {
 // Issue 15 (faults): the camera killed and restarted 20 times mid-stream. The host
 // ticks every time (no tick fails, none waits on the camera), each loss and each
 // return is logged exactly once, and frames flow again within 2 s of the camera
-// process being back on the network (its own start-up included).
-// DISABLED (known failure, issue 15 open): every loss and return is logged once and
-// counted, but the slowest return took 10.05 s against the 2 s bound (the back-off grows
-// to 2 s and each reopen includes GigE discovery), and the test takes about 3 minutes.
-// The logging and counting it checks are also covered, enabled, by
-// PluginFaultsGige.LossAndReconnectAreLoggedOnceEachAndCounted (one cycle). Re-enable this
-// once the reopen path meets 2 s (issue 15, closing note). Run it with
-// --gtest_also_run_disabled_tests.
-TEST_F(PluginFaultsGige, DISABLED_KilledAndRestartedTwentyTimesEachLossAndReturnLoggedOnce) {
+// process being back on the network (its own start-up included). "Frames flow" is
+// what the operator sees: the feedback layer shows a fresh camera picture again (it
+// shows one only while the camera streams and the picture is under 0.5 s old). The
+// record's source_sequence is no such signal: it is the frame behind the chain's face,
+// and the fake camera shows no face.
+// Measured (docs/reliability.md): each return ~1.2 s; it was 10 s here only because
+// this test waited on source_sequence, which never moved (the test's bug, not the
+// plugin's); the real cost is the ~1 s discovery a reopen attempt spends while the camera
+// is absent, plus the back-off (now at most 250 ms).
+TEST_F(PluginFaultsGige, KilledAndRestartedTwentyTimesEachLossAndReturnLoggedOnce) {
   Plugin p;
   ASSERT_NE(p.api, nullptr);
   ASSERT_EQ(p.set("camera", spec()), VSP_OK);
   ASSERT_EQ(p.set("camera_sync", "live"), VSP_OK);
+  ASSERT_EQ(p.set("layer_mode", "feedback"), VSP_OK);
   uint64_t n = 0;
-  VspFaceFrame f = tick_until(p, n, 15s, [](const VspFaceFrame& r, Plugin&) { return r.camera_state == VSP_CAMERA_STREAMING; });
-  ASSERT_EQ(f.camera_state, VSP_CAMERA_STREAMING) << log_text();
+  const auto flowing = [](const VspFaceFrame& r, Plugin& pl) {
+    return r.camera_state == VSP_CAMERA_STREAMING && pl.alpha_sum() > 0;
+  };
+  VspFaceFrame f = tick_until(p, n, 15s, flowing);
+  ASSERT_TRUE(flowing(f, p)) << log_text();
   constexpr int kCycles = 20;
   double worst_return_s = 0;
   for (int cycle = 1; cycle <= kCycles; ++cycle) {
     camera_->kill_hard();
     f = tick_until(p, n, 5s, [](const VspFaceFrame& r, Plugin&) { return r.camera_state == VSP_CAMERA_LOST; });
     ASSERT_EQ(f.camera_state, VSP_CAMERA_LOST) << "cycle " << cycle << ": loss not seen\n" << log_text();
+    EXPECT_EQ(p.alpha_sum(), 0) << "cycle " << cycle << ": the dead camera's picture is on air";
     ASSERT_TRUE(camera_->start()) << "cycle " << cycle;
     const auto back = std::chrono::steady_clock::now();
-    const uint64_t seq_before = f.source_sequence;
-    f = tick_until(p, n, 10s, [&](const VspFaceFrame& r, Plugin&) {
-      return r.camera_state == VSP_CAMERA_STREAMING && r.source_sequence > seq_before;
-    });
-    ASSERT_EQ(f.camera_state, VSP_CAMERA_STREAMING) << "cycle " << cycle << ": never came back\n" << log_text();
-    worst_return_s = std::max(worst_return_s, std::chrono::duration<double>(std::chrono::steady_clock::now() - back).count());
+    f = tick_until(p, n, 10s, flowing);
+    ASSERT_TRUE(flowing(f, p)) << "cycle " << cycle << ": never came back\n" << log_text();
+    const double return_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - back).count();
+    std::printf("cycle %2d: camera back at %.3f s, frames again after %.2f s\n", cycle,
+                std::chrono::duration<double>(back - g_log_epoch).count(), return_s);
+    worst_return_s = std::max(worst_return_s, return_s);
     EXPECT_EQ(f.camera_loss_count, static_cast<uint32_t>(cycle));
   }
-  EXPECT_LT(worst_return_s, 2.0) << "slowest return after the camera was back";
+  EXPECT_LT(worst_return_s, 2.0) << "slowest return after the camera was back\n" << log_text();
   EXPECT_EQ(count_logged("' lost (loss "), static_cast<size_t>(kCycles)) << log_text();
   EXPECT_EQ(count_logged("' reconnected after"), static_cast<size_t>(kCycles)) << log_text();
   std::printf("20 kill/restart cycles over %llu ticks; slowest return %.2f s\n", static_cast<unsigned long long>(n),
               worst_return_s);
+}
+
+// A long outage (8 s: the reopen back-off has reached its cap) is picked up within 2 s of
+// the camera's return too. With the old 2 s cap, attempts were ~3 s apart (1 s discovery
+// + 2 s) and a return could wait that long.
+TEST_F(PluginFaultsGige, ReturnAfterALongOutageIsPickedUpWithinTwoSeconds) {
+  Plugin p;
+  ASSERT_NE(p.api, nullptr);
+  ASSERT_EQ(p.set("camera", spec()), VSP_OK);
+  ASSERT_EQ(p.set("camera_sync", "live"), VSP_OK);
+  ASSERT_EQ(p.set("layer_mode", "feedback"), VSP_OK);
+  uint64_t n = 0;
+  const auto flowing = [](const VspFaceFrame& r, Plugin& pl) {
+    return r.camera_state == VSP_CAMERA_STREAMING && pl.alpha_sum() > 0;
+  };
+  VspFaceFrame f = tick_until(p, n, 15s, flowing);
+  ASSERT_TRUE(flowing(f, p)) << log_text();
+  double worst_return_s = 0;
+  for (const auto outage : {8000ms, 6500ms}) {
+    camera_->kill_hard();
+    tick_until(p, n, outage, [](const VspFaceFrame&, Plugin&) { return false; });
+    ASSERT_TRUE(camera_->start());
+    const auto back = std::chrono::steady_clock::now();
+    f = tick_until(p, n, 10s, flowing);
+    ASSERT_TRUE(flowing(f, p)) << "never came back\n" << log_text();
+    const double return_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - back).count();
+    std::printf("outage %lld ms: frames again %.2f s after the camera was back\n",
+                static_cast<long long>(outage.count()), return_s);
+    worst_return_s = std::max(worst_return_s, return_s);
+  }
+  EXPECT_LT(worst_return_s, 2.0) << log_text();
 }
 
 // ----- files -----
