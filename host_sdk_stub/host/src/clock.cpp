@@ -41,6 +41,7 @@ VspTick Clock::next() {
   if (index_ == 0) t0_ns_ = now;
   if (realtime_) {
     const uint64_t due = t0_ns_ + offset_ns(index_);
+    last_lateness_ns_ = now > due ? now - due : 0;
     if (now > due + 1'000'000u) ++late_;  // more than 1 ms late
     if (now < due) {
       timespec ts{};

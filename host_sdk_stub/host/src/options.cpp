@@ -75,6 +75,9 @@ output
                             dwab (LOSSY, DCT-based; a warning says so)
   --sidecar FILE            write the per-tick JSON lines to FILE (with or without
                             --out; layer k >= 2 to FILE's stem + _layer<k>)
+  --tick-log FILE           a CSV line per tick, written at the end: how late the
+                            tick started, process() and the tick thread's own time,
+                            whether its output frame was dropped (for profiling)
   --no-composite            record only the layers (fill + key), no composite: for
                             hosts that composite downstream
   --preview FILE            write an 8-bit display-referred preview video (.mp4, .avi)
@@ -175,6 +178,8 @@ HostOptions parse_host_options(const std::vector<std::string>& args) {
       }
     } else if (flag == "--sidecar") {
       o.sidecar_path = value();
+    } else if (flag == "--tick-log") {
+      o.tick_log_path = value();
     } else if (flag == "--no-composite") {
       o.no_composite = true;
     } else if (flag == "--png") {

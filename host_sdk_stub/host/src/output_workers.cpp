@@ -1,12 +1,20 @@
 #include "faceover/host/output_workers.h"
 
+#include <pthread.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <cerrno>
+
 #include <algorithm>
+#include <chrono>
 
 namespace faceover::host {
 
 OutputWorkers::OutputWorkers(int width_px, int height_px, std::size_t layer_count, std::size_t depth, bool realtime,
-                             Sink record, Sink monitor)
-    : realtime_(realtime) {
+                             Sink record, Sink monitor, int writer_nice, std::function<void()> on_record_start)
+    : realtime_(realtime), writer_nice_(writer_nice), on_record_start_(std::move(on_record_start)) {
   for (std::size_t i = 0; i < std::max<std::size_t>(depth, 1); ++i) {
     auto f = std::make_unique<OutputFrame>();
     f->composite = Layer(width_px, height_px, LayerFormat::rgba16f);
@@ -23,7 +31,11 @@ OutputWorkers::OutputWorkers(int width_px, int height_px, std::size_t layer_coun
     if (s == &record) record_ = w.get();
     workers_.push_back(std::move(w));
   }
-  for (auto& w : workers_) w->thread = std::thread([this, wp = w.get()] { run(*wp); });
+  for (auto& w : workers_) {
+    w->thread = std::thread([this, wp = w.get()] { run(*wp); });
+    // Named, so `top -H` and /proc/<pid>/task/*/comm tell the writers apart.
+    pthread_setname_np(w->thread.native_handle(), w.get() == record_ ? "vshost-record" : "vshost-monitor");
+  }
 }
 
 OutputWorkers::~OutputWorkers() {
@@ -108,6 +120,22 @@ void OutputWorkers::release(OutputFrame* frame) {
 }
 
 void OutputWorkers::run(Worker& w) {
+  if (writer_nice_ > 0) {
+    // Linux: nice is per thread; threads this one creates inherit it.
+    const auto tid = static_cast<id_t>(::syscall(SYS_gettid));
+    errno = 0;
+    const int now = ::getpriority(PRIO_PROCESS, tid);
+    if (errno == 0) (void)::setpriority(PRIO_PROCESS, tid, std::min(now + writer_nice_, 19));
+  }
+  if (&w == record_ && on_record_start_) {
+    try {
+      on_record_start_();
+    } catch (...) {
+      std::lock_guard lock(mutex_);
+      if (!error_) error_ = std::current_exception();
+      freed_.notify_all();
+    }
+  }
   std::unique_lock lock(mutex_);
   for (;;) {
     w.wake.wait(lock, [&] { return stop_ || !w.queue.empty(); });
@@ -117,6 +145,7 @@ void OutputWorkers::run(Worker& w) {
     const bool skip = error_ != nullptr;
     lock.unlock();
     std::exception_ptr failed;
+    const auto t0 = std::chrono::steady_clock::now();
     if (!skip) {
       try {
         w.sink(*frame);
@@ -124,7 +153,14 @@ void OutputWorkers::run(Worker& w) {
         failed = std::current_exception();
       }
     }
+    const auto ns = static_cast<uint64_t>(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count());
     lock.lock();
+    if (!frame->records_only) {
+      ++w.timing.frames;
+      w.timing.total_ns += ns;
+      w.timing.max_ns = std::max(w.timing.max_ns, ns);
+    }
     if (failed && !error_) error_ = failed;
     release(frame);
     if (failed) freed_.notify_all();
@@ -135,6 +171,19 @@ void OutputWorkers::drain() {
   std::unique_lock lock(mutex_);
   freed_.wait(lock, [&] { return (free_.size() == frames_.size() && records_only_.empty()) || error_; });
   rethrow_locked();
+}
+
+OutputWorkers::SinkTiming OutputWorkers::record_timing() const {
+  std::lock_guard lock(mutex_);
+  return record_ != nullptr ? record_->timing : SinkTiming{};
+}
+
+OutputWorkers::SinkTiming OutputWorkers::monitor_timing() const {
+  std::lock_guard lock(mutex_);
+  for (const auto& w : workers_) {
+    if (w.get() != record_) return w->timing;
+  }
+  return SinkTiming{};
 }
 
 std::size_t OutputWorkers::in_flight() const {

@@ -82,7 +82,9 @@ std::vector<std::string> sequence_files(const std::string& text, const Pattern& 
 
 ImageRGBA read_exr(const std::string& path) {
   try {
-    Imf::RgbaInputFile file(path.c_str());
+    // Decoded on the calling (tick) thread: OpenEXR's global pool belongs to the writers,
+    // which run at a lower priority in --realtime.
+    Imf::RgbaInputFile file(path.c_str(), 0);
     const Imath::Box2i dw = file.dataWindow();
     const int w = dw.max.x - dw.min.x + 1;
     const int h = dw.max.y - dw.min.y + 1;

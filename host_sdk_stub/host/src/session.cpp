@@ -90,6 +90,12 @@ struct Session::Impl {
   cv::Mat bgr8;  // the monitor worker's
   std::unique_ptr<OutputWorkers> workers;
   uint64_t work_ns_total = 0, work_ns_max = 0;
+  // --tick-log: one row per tick, kept in memory and written at the end (never on the tick).
+  struct TickTiming {
+    uint64_t lateness_ns, process_ns, own_ns;
+    bool dropped;
+  };
+  std::vector<TickTiming> tick_log;
 
   Impl(const HostOptions& o, const colour::ColourConfig& config, const ColourChoice& c, const std::vector<PluginLayer>& pl,
        Logger& lg)
@@ -104,6 +110,14 @@ struct Session::Impl {
     create_instances(pl);
     open_outputs(config);
     clock.emplace(options.start, options.realtime);
+    if (options.tick_log_path) {
+      try {
+        require_writable_file(*options.tick_log_path);  // fail before the run, not after it
+      } catch (const std::exception& e) {
+        throw Error("--tick-log: " + std::string(e.what()));
+      }
+    }
+    if (options.tick_log_path) tick_log.reserve(static_cast<size_t>(std::min<uint64_t>(options.frames, 1u << 20)));
     start_workers();
   }
 
@@ -169,7 +183,6 @@ struct Session::Impl {
                        " frame_*.exr file(s); this run overwrites frames 0.." + std::to_string(options.frames - 1) +
                        " and leaves any others as they are");
       }
-      set_exr_thread_count(static_cast<int>(std::thread::hardware_concurrency()));
     }
     if (options.sidecar_path || options.out_dir) {
       // --sidecar FILE, else DIR/faces.jsonl; layer k >= 2 beside it as <stem>_layer<k><ext>.
@@ -327,8 +340,15 @@ struct Session::Impl {
     OutputWorkers::Sink record, monitor;
     if (options.out_dir || sidecar) record = [this](const OutputFrame& f) { record_sink(f); };
     if (to_display) monitor = [this](const OutputFrame& f) { monitor_sink(f); };
-    // Realtime: 4 frames (160 ms at 25 fps) of slack for a slow EXR before a drop.
-    workers = std::make_unique<OutputWorkers>(w, h, layers.size(), 4, options.realtime, std::move(record), std::move(monitor));
+    // Realtime: 4 frames (160 ms at 25 fps) of slack for a slow EXR before a drop, and the
+    // writers at nice +10 so that, when the cores are short, they (not the tick) fall behind.
+    // OpenEXR's compression pool is created on the record thread, so it inherits that.
+    const int cores = static_cast<int>(std::thread::hardware_concurrency());
+    workers = std::make_unique<OutputWorkers>(
+        w, h, layers.size(), 4, options.realtime, std::move(record), std::move(monitor), options.realtime ? 10 : 0,
+        [this, cores] {
+          if (options.out_dir) set_exr_thread_count(cores);
+        });
   }
 
   void step() {
@@ -346,6 +366,7 @@ struct Session::Impl {
       run_layer(slot, tick, programme, process_ns, p0);
     }
     OutputFrame* frame = workers->acquire();
+    const bool dropped = frame == nullptr;
     if (frame == nullptr) {
       logger.warning(tick_text(tick, timecode_from_vsp(tick.timecode)) +
                      ": output frame dropped: the EXR/preview writers are behind (all frames queued); its sidecar "
@@ -372,6 +393,25 @@ struct Session::Impl {
     const uint64_t own = monotonic_now_ns() - t0 - process_ns;
     work_ns_total += own;
     work_ns_max = std::max(work_ns_max, own);
+    if (options.tick_log_path && tick_log.size() < tick_log.capacity())
+      tick_log.push_back({clock->last_lateness_ns(), process_ns, own, dropped});
+  }
+
+  void write_tick_log() const {
+    std::string csv = "tick,lateness_ms,process_ms,own_ms,output_dropped\n";
+    char row[96];
+    for (size_t i = 0; i < tick_log.size(); ++i) {
+      const TickTiming& t = tick_log[i];
+      std::snprintf(row, sizeof row, "%zu,%.3f,%.3f,%.3f,%d\n", i, static_cast<double>(t.lateness_ns) / 1e6,
+                    static_cast<double>(t.process_ns) / 1e6, static_cast<double>(t.own_ns) / 1e6, t.dropped ? 1 : 0);
+      csv += row;
+    }
+    try {
+      write_file_atomic(*options.tick_log_path, csv);
+    } catch (const std::exception& e) {
+      throw Error("--tick-log: " + std::string(e.what()));
+    }
+    logger.info("tick log: " + *options.tick_log_path + " (" + std::to_string(tick_log.size()) + " tick(s))");
   }
 
   RunSummary finish() {
@@ -408,6 +448,15 @@ struct Session::Impl {
     std::snprintf(work, sizeof work, "tick thread's own work per tick (all but process()): mean %.2f ms, max %.2f ms",
                   static_cast<double>(summary.tick_work_mean_ns) / 1e6, static_cast<double>(summary.tick_work_max_ns) / 1e6);
     logger.info(work);
+    for (const auto& [name, t] : {std::pair{"record (EXR + sidecar)", workers->record_timing()},
+                                  std::pair{"monitor (preview/PNG)", workers->monitor_timing()}}) {
+      if (t.frames == 0) continue;
+      std::snprintf(work, sizeof work, "%s worker per frame: mean %.2f ms, max %.2f ms over %llu frame(s)", name,
+                    static_cast<double>(t.total_ns) / static_cast<double>(t.frames) / 1e6,
+                    static_cast<double>(t.max_ns) / 1e6, static_cast<unsigned long long>(t.frames));
+      logger.info(work);
+    }
+    if (options.tick_log_path) write_tick_log();
     return summary;
   }
 };

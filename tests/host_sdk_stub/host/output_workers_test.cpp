@@ -6,6 +6,11 @@
 #include <mutex>
 #include <thread>
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#include <cerrno>
+
 #include "faceover/support/error.h"
 
 using namespace faceover;
@@ -131,4 +136,50 @@ TEST(HostOutputWorkers, ADroppedFrameKeepsItsRecordsInTickOrder) {
   const std::vector<std::pair<uint64_t, bool>> expected{{0, false}, {1, false}, {2, true}, {3, true}, {4, true}};
   EXPECT_EQ(recorded, expected);
   EXPECT_EQ(monitored, (std::vector<uint64_t>{0, 1}));  // nothing to show for a dropped tick
+}
+
+// --realtime writers run below the tick's priority, and so does whatever they start
+// (OpenEXR's pool is created in on_record_start, on the record thread).
+TEST(HostOutputWorkers, WritersRunAtTheLowerPriorityAndWhatTheyStartInheritsIt) {
+  const auto nice_of_this_thread = [] {
+    errno = 0;
+    return ::getpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)));
+  };
+  const int tick_nice = nice_of_this_thread();
+  if (tick_nice + 5 > 19) GTEST_SKIP() << "already at nice " << tick_nice;
+  std::atomic<int> record_nice{-100}, monitor_nice{-100}, started_nice{-100}, frames_before_start{-1};
+  std::atomic<int> frames{0};
+  {
+    OutputWorkers w(
+        4, 4, 1, 2, /*realtime=*/true,
+        [&](const OutputFrame&) {
+          record_nice = nice_of_this_thread();
+          ++frames;
+        },
+        [&](const OutputFrame&) { monitor_nice = nice_of_this_thread(); }, /*writer_nice=*/5,
+        [&] {
+          frames_before_start = frames.load();
+          std::thread child([&] { started_nice = nice_of_this_thread(); });
+          child.join();
+        });
+    w.submit(w.acquire());
+    w.drain();
+  }
+  EXPECT_EQ(frames_before_start, 0);
+  EXPECT_EQ(record_nice, tick_nice + 5);
+  EXPECT_EQ(monitor_nice, tick_nice + 5);
+  EXPECT_EQ(started_nice, tick_nice + 5);
+  EXPECT_EQ(nice_of_this_thread(), tick_nice);  // the tick's own priority is untouched
+}
+
+TEST(HostOutputWorkers, AFailingRecordStartReachesTheTickThread) {
+  OutputWorkers w(4, 4, 1, 2, false, [](const OutputFrame&) {}, {}, 0, [] { throw Error("pool: cannot start"); });
+  OutputFrame* f = w.acquire();
+  try {
+    w.submit(f);
+    w.drain();
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "pool: cannot start");
+  }
 }

@@ -36,6 +36,8 @@ class Clock {
   [[nodiscard]] Timecode timecode_at(uint64_t index) const;
   /// Realtime ticks issued after their due time.
   [[nodiscard]] uint64_t late_ticks() const { return late_; }
+  /// How long after its due time the last tick was issued (0 when on time or offline).
+  [[nodiscard]] uint64_t last_lateness_ns() const { return last_lateness_ns_; }
   /// Nanoseconds from the start to tick `index` at the exact rational rate.
   [[nodiscard]] uint64_t offset_ns(uint64_t index) const;
 
@@ -46,6 +48,7 @@ class Clock {
   uint64_t index_ = 0;
   uint64_t t0_ns_ = 0;
   uint64_t late_ = 0;
+  uint64_t last_lateness_ns_ = 0;
 };
 
 }  // namespace faceover::host

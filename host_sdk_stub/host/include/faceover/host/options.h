@@ -55,6 +55,7 @@ struct HostOptions {
   std::optional<std::string> out_dir;        ///< --out
   std::optional<std::string> preview_path;   ///< --preview
   std::optional<std::string> png_dir;        ///< --png: display-referred PNG per frame
+  std::optional<std::string> tick_log_path;  ///< --tick-log FILE: per-tick timing CSV, written at the end
   std::optional<std::string> sidecar_path;   ///< --sidecar FILE: the JSON lines there (with or without --out)
   bool no_composite = false;                 ///< --no-composite: layer parts only (fill + key)
   std::string exr_compression = "zip";       ///< --exr-compression (checked by parse_exr_compression)

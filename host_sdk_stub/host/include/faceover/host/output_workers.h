@@ -25,6 +25,14 @@
 // so they are never dropped; they are small (one FrameRecord per layer) and the queue of
 // them drains as soon as the EXR in front of them is written.
 //
+// Priority: with `writer_nice` > 0 each worker thread lowers its own scheduling priority
+// by that much (setpriority on the thread) before it takes a frame, and anything it
+// starts inherits it (OpenEXR's compression pool, when on_record_start creates it on the
+// record thread). In --realtime vshost passes 10: when the cores are short, the tick and
+// the plugin's threads get the CPU and the writers fall behind — counted, logged drops —
+// instead of the writers making the tick late. A refused setpriority is ignored (the
+// run stays correct, only less protected).
+//
 // Errors: a sink that throws stops that worker's writing; the exception is rethrown on
 // the tick thread by the next acquire()/submit()/drain(). Threading: acquire(),
 // submit() and drain() from one thread (the tick's).
@@ -64,8 +72,10 @@ class OutputWorkers {
 
   /// `depth` frames of `width` x `height` with `layer_count` layers. An empty sink has
   /// no thread.
+  /// `on_record_start` runs once on the record thread, after its priority is set and
+  /// before its first frame; if it throws, the error reaches the tick thread like a sink's.
   OutputWorkers(int width_px, int height_px, std::size_t layer_count, std::size_t depth, bool realtime, Sink record,
-                Sink monitor);
+                Sink monitor, int writer_nice = 0, std::function<void()> on_record_start = {});
   /// Stops the workers; frames still queued are not written (call drain() first).
   ~OutputWorkers();
   OutputWorkers(const OutputWorkers&) = delete;
@@ -84,6 +94,13 @@ class OutputWorkers {
   /// Waits until every submitted frame (and records-only entry) has been written.
   void drain();
   [[nodiscard]] uint64_t dropped() const { return dropped_; }
+  /// Wall time the record / monitor sink spent per frame (mean and max over the frames
+  /// it took), for the log: where a realtime run's drops come from. 0 without that sink.
+  struct SinkTiming {
+    uint64_t frames = 0, total_ns = 0, max_ns = 0;
+  };
+  [[nodiscard]] SinkTiming record_timing() const;
+  [[nodiscard]] SinkTiming monitor_timing() const;
   /// Frames queued or being written now (for the log).
   [[nodiscard]] std::size_t in_flight() const;
 
@@ -93,12 +110,15 @@ class OutputWorkers {
     std::deque<OutputFrame*> queue;
     std::condition_variable wake;
     std::thread thread;
+    SinkTiming timing;  // under mutex_
   };
   void run(Worker& w);
   void release(OutputFrame* frame);
   void rethrow_locked();
 
   bool realtime_;
+  int writer_nice_ = 0;
+  std::function<void()> on_record_start_;
   std::vector<std::unique_ptr<OutputFrame>> frames_;
   std::vector<int> users_;  // per frame index: workers still holding it
   mutable std::mutex mutex_;
