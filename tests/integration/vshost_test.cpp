@@ -777,8 +777,12 @@ TEST(Vshost, KilledMidRunLeavesOnlyWholeRecordsAndWholeFrames) {
       EXPECT_NO_THROW(read_part(e.path().string(), "avatar")) << n;
     }
   }
-  // Each record is written after its frame, so every record has its frame.
-  EXPECT_GE(frames, static_cast<int>(rec.size()));
+  // Each record is written after its frame, so every record has its frame, except a
+  // --realtime tick whose output frame was dropped under load: its line is kept and
+  // says so (output_dropped), and no EXR exists for it.
+  int with_frame = 0;
+  for (const auto& r : rec) with_frame += r.value("output_dropped", false) ? 0 : 1;
+  EXPECT_GE(frames, with_frame);
 }
 
 // ---- ABI 1.1: data window, half layers, pixel aspect; 1.0 plugins unchanged ----------
