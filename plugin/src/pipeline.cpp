@@ -1,5 +1,7 @@
 #include "pipeline.h"
 
+#include <pthread.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -234,8 +236,7 @@ struct Pipeline::Impl {
                                       : glm::vec2(0.0f);
     avatar_tile = avatar->render(f, s, offset);
     if (avatar_tile.tight.empty()) return;
-    const cv::Mat all(avatar_tile.image.height_px, avatar_tile.image.width_px, CV_32FC4, avatar_tile.image.pixels.data());
-    canvas.put(all(avatar_tile.tight), avatar_tile.origin + avatar_tile.tight.tl(), static_cast<float>(s.key_gain));
+    canvas.put(avatar_tile.image(avatar_tile.tight), avatar_tile.origin + avatar_tile.tight.tl(), static_cast<float>(s.key_gain));
   }
 
   cv::Mat feedback_rgba;
@@ -277,6 +278,12 @@ Pipeline::Pipeline(const VspInstanceDesc& desc, const Settings& settings, std::s
   }
   if (settings.camera_sync == "live")
     p.worker = std::thread([&p] {
+      // Named so an operator's `top -H` (and the two-actor test) can tell the plugin's
+      // threads apart: "fo-track-N", N counting the live pipelines of the process (threads
+      // this one starts, e.g. the decoder's, inherit the name: they work for this actor).
+      static std::atomic<unsigned> serial{0};
+      const std::string name = "fo-track-" + std::to_string(++serial % 10000);
+      pthread_setname_np(pthread_self(), name.c_str());
       // Nothing may escape a thread of the plugin's: an exception here would terminate
       // the host. The tick carries on without a face (tracked = 0).
       try {
