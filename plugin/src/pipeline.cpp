@@ -227,7 +227,7 @@ struct Pipeline::Impl {
     canvas.put(feedback_rgba, cv::Point(x0, y0), static_cast<float>(s.overlay_opacity));
   }
 
-  void draw_avatar(LayerCanvas& canvas, const Settings& s, const faceover::anim::FapFrame& f) {
+  void draw_avatar(LayerCanvas& canvas, const Settings& s, const faceover::anim::FapFrame& f, uint64_t tick_index) {
     if (!avatar) return;
     // A live host never waits for the avatar to load; lockstep does, so runs repeat.
     if (s.camera_sync != "lockstep" && !avatar->ready()) return;
@@ -238,7 +238,14 @@ struct Pipeline::Impl {
     if (avatar_tile.tight.empty()) return;
     const cv::Mat all(avatar_tile.image.height_px, avatar_tile.image.width_px, CV_32FC4, avatar_tile.image.pixels.data());
     canvas.put(all(avatar_tile.tight), avatar_tile.origin + avatar_tile.tight.tl(), static_cast<float>(s.key_gain));
+    if (!avatar_on_air) {
+      // Once per pipeline: a live host goes on without the avatar while it loads, so
+      // the operator (and scripts/soak, whose warm-up starts here) learns when it shows.
+      avatar_on_air = true;
+      host_log(VSP_LOG_INFO, "faceover: tick " + std::to_string(tick_index) + ": the avatar is on air");
+    }
   }
+  bool avatar_on_air = false;
 
   cv::Mat feedback_rgba;
   std::string avatar_error;
@@ -352,7 +359,7 @@ VspResult Pipeline::process(const VspTick& tick, LayerCanvas& canvas, VspFaceFra
   p.health->fill(face, SteadyClock::now());
   const Settings s = p.live_settings();
   try {
-    if (shows_avatar(s.layer_mode)) p.draw_avatar(canvas, s, f);
+    if (shows_avatar(s.layer_mode)) p.draw_avatar(canvas, s, f, tick.tick_index);
   } catch (const std::exception& e) {
     // One message per distinct failure, and the tick goes on without the avatar.
     if (e.what() != p.avatar_error) host_log(VSP_LOG_ERROR, std::string("faceover: avatar: ") + e.what());

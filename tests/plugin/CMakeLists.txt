@@ -52,21 +52,20 @@ target_compile_definitions(plugin_face_loss_test PRIVATE FACEOVER_PLUGIN_PATH="$
 
 # Faults an operator meets (issue 15): camera loss on a real GigE link, files that end or
 # vanish, a studio OCIO config, unwritable recordings. The GigE tests hold the GVCP lock.
-faceover_test(plugin_faults_test SOURCES faults_test.cpp LIBS faceover::abi opencv_core opencv_imgcodecs ${CMAKE_DL_LIBS}
+faceover_test(plugin_faults_test SOURCES faults_test.cpp LIBS faceover::abi faceover::model faceover::puppet opencv_core opencv_imgcodecs ${CMAKE_DL_LIBS}
   PROPERTIES RESOURCE_LOCK gvcp_discovery_port)
 add_dependencies(plugin_faults_test faceover_plugin)
 target_compile_definitions(plugin_faults_test PRIVATE FACEOVER_PLUGIN_PATH="$<TARGET_FILE:faceover_plugin>")
 
 # The soak's short version (scripts/soak, docs/reliability.md): 10,000 ticks through the
-# real vshost + faceover.so on a looping file camera; timecodes strictly increasing, no
-# plugin failure, a record per tick, RSS growth within 5 % after warm-up (the full
-# 180,000-tick ASan soak holds it to 1 %; a 10 s run has too few samples for that).
+# real vshost + faceover.so on a looping file camera, paced at 50 fps (--realtime, 200 s):
+# timecodes strictly increasing, no plugin failure, a record per tick, and RSS growth
+# under 1 % from warm-up to the end. Warm-up ends 3000 ticks after the first tick that
+# carries the avatar (the plugin logs it): before that the plugin is still building the
+# generic avatar in the background, which is what broke the old "10 % of the run" rule;
+# the 3000 ticks (60 s) cover the clip's first loop (53 s), whose decoder reopen costs a
+# one-time ~4 MiB (docs/reliability.md, "Soak").
 add_test(NAME Soak.FileCamera10000Ticks
-  COMMAND ${PROJECT_SOURCE_DIR}/scripts/soak --ticks 10000 --camera file --max-growth 5
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/soak --ticks 10000 --camera file --realtime --warmup 3000 --max-growth 1
     --vshost $<TARGET_FILE:vshost> --plugin $<TARGET_FILE:faceover_plugin>)
-# DISABLED (known failure, issue 15 open): since the avatar became the default layer the
-# plugin builds the generic avatar and its weights in the background for the first seconds,
-# so the 10,000-tick run's RSS "after warm-up" is sampled during that build and the bound
-# (growth < 5 %) is not met (+45 % to +267 % measured). The soak must wait for the avatar
-# (or sample growth from a later point) before it can run in CI again; scripts/soak runs it.
-set_tests_properties(Soak.FileCamera10000Ticks PROPERTIES TIMEOUT 600 DISABLED TRUE)
+set_tests_properties(Soak.FileCamera10000Ticks PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED test_footage)

@@ -23,6 +23,8 @@
 #include <vector>
 
 #include "../tracker/capture/fake_gv_camera.h"
+#include "faceover/model/head.h"
+#include "faceover/puppet/weights.h"
 #include "plugin_harness.h"
 
 namespace fs = std::filesystem;
@@ -422,6 +424,110 @@ TEST(PluginFaults, UnwritableFapFileIsRefusedWhenSet) {
   const fs::path good = scratch() / "take.fap";
   EXPECT_EQ(p.set("fap_file", good.string()), VSP_OK) << log_text();
   EXPECT_FALSE(fs::exists(good)) << "checking writes nothing the user would find";
+}
+
+// ----- a damaged avatar package -----
+
+// A good package whose skin is tinted (green and blue at a quarter), so the tests can
+// tell it from the embedded generic head, with its puppetry weights; and four damaged
+// copies: the manifest cut mid-JSON, the mesh (head.glb) cut to a third, the texture EXR
+// cut in half, the puppetry weights with their magic overwritten.
+struct AvatarPackages {
+  fs::path good;
+  std::vector<std::pair<std::string, fs::path>> damaged;  // (the file at fault, package)
+};
+const AvatarPackages& avatar_packages() {
+  static const AvatarPackages packages = [] {
+    AvatarPackages p;
+    const fs::path dir = scratch() / "avatars";
+    fs::remove_all(dir);
+    faceover::model::Head head = faceover::model::generate_generic_head({120, 256});
+    for (size_t i = 0; i < head.texture.pixels.size(); i += 4) {
+      head.texture.pixels[i + 1] *= 0.25f;
+      head.texture.pixels[i + 2] *= 0.25f;
+    }
+    p.good = dir / "tinted";
+    faceover::model::PackageInfo info;
+    info.name = "tinted test head";
+    faceover::puppet::write_package_with_puppetry(p.good, head, info);
+    const auto damage = [&](const std::string& file, auto&& how) {
+      const fs::path copy = dir / ("damaged_" + fs::path(file).stem().string());
+      fs::copy(p.good, copy);
+      how(copy / file);
+      p.damaged.emplace_back(file, copy);
+    };
+    damage("manifest.json", [](const fs::path& f) { fs::resize_file(f, fs::file_size(f) / 2); });
+    damage("head.glb", [](const fs::path& f) { fs::resize_file(f, fs::file_size(f) / 3); });
+    damage("texture.exr", [](const fs::path& f) { fs::resize_file(f, fs::file_size(f) / 2); });
+    damage("puppetry.bin", [](const fs::path& f) {
+      std::fstream io(f, std::ios::in | std::ios::out | std::ios::binary);
+      io.write("NOTPUPPETRY", 11);
+    });
+    return p;
+  }();
+  return packages;
+}
+
+// Mean green over red inside the layer's data window (the tinted skin is well under the
+// generic head's).
+double green_over_red(const Plugin& p) {
+  double r = 0, g = 0;
+  for (uint32_t y = p.window[1]; y < p.window[1] + p.window[3] && y < kH; ++y)
+    for (uint32_t x = p.window[0]; x < p.window[0] + p.window[2] && x < kW; ++x) {
+      r += p.pixels[(y * kW + x) * 4];
+      g += p.pixels[(y * kW + x) * 4 + 1];
+    }
+  return r > 0 ? g / r : 0;
+}
+
+// Each damage is refused by set_param naming the file, the avatar on air stays the
+// tinted one, and the host's ticks go on (VSP_OK, a layer every tick).
+TEST(PluginFaults, DamagedAvatarPackageIsRefusedNamingTheFileAndThePreviousAvatarKept) {
+  const AvatarPackages& packages = avatar_packages();
+  clear_log();
+  Plugin p;
+  ASSERT_NE(p.api, nullptr);
+  ASSERT_EQ(p.set("camera_sync", "lockstep"), VSP_OK);  // the avatar is drawn on every tick, waited for
+  uint64_t n = 0;
+  p.tick(n++);
+  ASSERT_GT(p.alpha_sum(), 0) << "the generic head is on air\n" << log_text();
+  const double generic = green_over_red(p);
+  ASSERT_EQ(p.set("avatar", packages.good.string()), VSP_OK) << log_text();
+  p.tick(n++);
+  const double tinted = green_over_red(p);
+  ASSERT_LT(tinted, 0.6 * generic) << "the tinted package is on air (generic " << generic << ")";
+  for (const auto& [file, dir] : packages.damaged) {
+    clear_log();
+    EXPECT_NE(p.set("avatar", dir.string()), VSP_OK) << file;
+    EXPECT_GE(count_logged(file), 1u) << "the refusal names the damaged file\n" << log_text();
+    EXPECT_GE(count_logged("keeping the current avatar"), 1u) << log_text();
+    for (int i = 0; i < 3; ++i) {
+      p.tick(n++);
+      EXPECT_EQ(p.last_result, VSP_OK) << file;
+      EXPECT_GT(p.alpha_sum(), 0) << file << ": the avatar left the air";
+      EXPECT_NEAR(green_over_red(p), tinted, 0.02) << file << ": not the avatar it had";
+    }
+  }
+}
+
+// The same damage in the first avatar an instance is given (the host's --param at
+// create, before the first tick): refused naming the file, and the instance ticks with
+// the embedded generic head.
+TEST(PluginFaults, DamagedAvatarPackageAtCreateIsRefusedAndTheGenericHeadShown) {
+  const AvatarPackages& packages = avatar_packages();
+  for (const auto& [file, dir] : packages.damaged) {
+    clear_log();
+    Plugin p;
+    ASSERT_NE(p.api, nullptr);
+    ASSERT_EQ(p.created, VSP_OK);
+    ASSERT_EQ(p.set("camera_sync", "lockstep"), VSP_OK);
+    EXPECT_NE(p.set("avatar", dir.string()), VSP_OK) << file;
+    EXPECT_GE(count_logged(file), 1u) << log_text();
+    p.tick(0);
+    EXPECT_EQ(p.last_result, VSP_OK) << file;
+    EXPECT_GT(p.alpha_sum(), 0) << file << ": no avatar on air";
+    EXPECT_GT(green_over_red(p), 0.5) << file << ": the generic head's skin, not a half-loaded package's";
+  }
 }
 
 TEST(PluginFaults, CorruptProfileIsRefusedWhenSet) {
