@@ -68,4 +68,6 @@ target_compile_definitions(plugin_faults_test PRIVATE FACEOVER_PLUGIN_PATH="$<TA
 add_test(NAME Soak.FileCamera10000Ticks
   COMMAND ${PROJECT_SOURCE_DIR}/scripts/soak --ticks 10000 --camera file --realtime --warmup 3000 --max-growth 1
     --vshost $<TARGET_FILE:vshost> --plugin $<TARGET_FILE:faceover_plugin>)
-set_tests_properties(Soak.FileCamera10000Ticks PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED test_footage)
+# RUN_SERIAL: it is paced, and a machine shared with the other tests cannot keep 50 fps
+# with the avatar (in a -j2 run here it ran past 600 s; alone 205 s).
+set_tests_properties(Soak.FileCamera10000Ticks PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE FIXTURES_REQUIRED test_footage)
