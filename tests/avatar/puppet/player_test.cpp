@@ -10,6 +10,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "faceover/colour/colour.h"
 #include "faceover/colour/png.h"
@@ -22,8 +23,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// One folder per process: ctest runs these tests in parallel processes (and other
+// worktrees run them on the same machine), which must not delete each other's package.
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("faceover_player_" + name);
+  const fs::path d = fs::temp_directory_path() / ("faceover_player_" + std::to_string(getpid()) + "_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
