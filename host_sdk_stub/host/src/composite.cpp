@@ -2,8 +2,14 @@
 
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 #include "faceover/support/error.h"
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define FACEOVER_HOST_HAS_AVX_OVER 1
+#endif
 
 namespace faceover::host {
 namespace {
@@ -27,6 +33,39 @@ void over_row(const T* l, float* io, int n) {
     store(io, lv + load(io) * (1.0f - lv[3]));
   }
 }
+
+#ifdef FACEOVER_HOST_HAS_AVX_OVER
+// One layer segment over the plate straight into the half output, two pixels per AVX
+// register, with the same operations in the same order as over_row (L + P · (1 − L.a),
+// no FMA), so the result is bit-identical to the scalar path; F16C rounds to half.
+template <typename T>
+__attribute__((target("f16c,avx"))) void over_to_half_avx(const T* l, const float* p, half* out, int n) {
+  const __m256 one = _mm256_set1_ps(1.0f);
+  int i = 0;
+  for (; i + 2 <= n; i += 2, l += 8, p += 8, out += 8) {
+    __m256 lv;
+    if constexpr (std::is_same_v<T, float>) {
+      lv = _mm256_loadu_ps(l);
+    } else {
+      lv = _mm256_cvtph_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(l)));
+    }
+    const __m256 a = _mm256_permute_ps(lv, 0xFF);  // each pixel's alpha on its 4 lanes
+    const __m256 o = _mm256_add_ps(lv, _mm256_mul_ps(_mm256_loadu_ps(p), _mm256_sub_ps(one, a)));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm256_cvtps_ph(o, _MM_FROUND_TO_NEAREST_INT));
+  }
+  if (i < n) {
+    float tail[4];
+    std::memcpy(tail, p, sizeof tail);
+    over_row(l, tail, 1);
+    convert_to_half(tail, out, 4);
+  }
+}
+
+bool cpu_has_avx_f16c() {
+  static const bool has = __builtin_cpu_supports("f16c") && __builtin_cpu_supports("avx");
+  return has;
+}
+#endif
 
 void check_sizes(const Layer& layer, const ImageRGBA& image) {
   if (layer.width_px() != image.width_px || layer.height_px() != image.height_px) {
@@ -67,8 +106,36 @@ void composite_to_half(const ImageRGBA& plate, const std::vector<const Layer*>& 
   const auto n = static_cast<std::size_t>(w) * 4;
   thread_local std::vector<float> row;
   row.resize(n);
+#ifdef FACEOVER_HOST_HAS_AVX_OVER
+  const bool fused = layers.size() == 1 && cpu_has_avx_f16c();
+#else
+  const bool fused = false;
+#endif
   for (int y = 0; y < plate.height_px; ++y) {
     const float* src = plate.at(0, y);
+#ifdef FACEOVER_HOST_HAS_AVX_OVER
+    if (fused) {
+      // One layer (the common case): one pass, plate → half outside the window, the
+      // "over" straight into half inside it; no row buffer.
+      const Layer& l = *layers.front();
+      const PixelRect& r = l.window();
+      half* dst = out.row_f16(y);
+      if (y < r.y || y >= r.y + r.height || r.width <= 0) {
+        convert_to_half(src, dst, n);
+        continue;
+      }
+      convert_to_half(src, dst, static_cast<std::size_t>(r.x) * 4);
+      if (l.format() == LayerFormat::rgba32f) {
+        over_to_half_avx(l.row_f32(y) + 4 * r.x, src + 4 * r.x, dst + 4 * r.x, r.width);
+      } else {
+        over_to_half_avx(l.row_f16(y) + 4 * r.x, src + 4 * r.x, dst + 4 * r.x, r.width);
+      }
+      const std::size_t done = static_cast<std::size_t>(r.x + r.width) * 4;
+      convert_to_half(src + done, dst + done, n - done);
+      continue;
+    }
+#endif
+    (void)fused;
     bool any = false;
     for (const Layer* l : layers) {
       const PixelRect& r = l->window();

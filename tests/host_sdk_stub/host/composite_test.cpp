@@ -139,3 +139,54 @@ TEST(HostComposite, LayerRuleViolationsAreFoundAndLocated) {
   put(nan, 0, 1, 0, 0, std::nanf(""), 0.5f);
   EXPECT_EQ(layer_rule_violation(nan), "a non-finite value at pixel (0, 1)");
 }
+
+// composite_to_half (the tick's fused one-layer path, vectorised) gives, bit for bit,
+// half(composite_over(...)) — the scalar reference — for float and half layers, full
+// frame and odd windows (odd x and width exercise the one-pixel tail), and several layers.
+TEST(HostComposite, CompositeToHalfIsBitIdenticalToOverThenHalf) {
+  const int w = 37, h = 9;
+  ImageRGBA plate(w, h);
+  uint32_t seed = 7;
+  const auto rnd = [&] { return static_cast<float>((seed = seed * 1664525u + 1013904223u) >> 8) / 16777216.0f; };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      float* p = plate.at(x, y);
+      p[0] = 2.0f * rnd(), p[1] = rnd(), p[2] = 0.5f * rnd(), p[3] = 1.0f;
+    }
+  const auto make = [&](LayerFormat f, PixelRect win) {
+    Layer l(w, h, f);
+    l.make_transparent();
+    l.set_window(win);
+    for (int y = win.y; y < win.y + win.height; ++y)
+      for (int x = win.x; x < win.x + win.width; ++x) {
+        const float a = (x + y) % 5 == 0 ? 0.0f : rnd();
+        put(l, x, y, a * rnd(), a * rnd() * 3.0f, a * rnd(), a);
+      }
+    return l;
+  };
+  const auto check = [&](const std::vector<const Layer*>& stack, const char* what) {
+    ImageRGBA want(w, h);
+    std::memcpy(want.pixels.data(), plate.pixels.data(), plate.pixels.size() * sizeof(float));
+    for (const Layer* l : stack) composite_over_in_place(*l, want);
+    Layer out(w, h, LayerFormat::rgba16f);
+    composite_to_half(plate, stack, out);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        for (int c = 0; c < 4; ++c) {
+          const half expect(want.at(x, y)[c]);
+          ASSERT_EQ(out.row_f16(y)[4 * x + c].bits(), expect.bits()) << what << " at (" << x << ", " << y << ") c " << c;
+        }
+  };
+  const Layer full_float = make(LayerFormat::rgba32f, {0, 0, w, h});
+  const Layer full_half = make(LayerFormat::rgba16f, {0, 0, w, h});
+  const Layer odd_float = make(LayerFormat::rgba32f, {3, 2, 13, 5});
+  const Layer odd_half = make(LayerFormat::rgba16f, {5, 1, 20, 6});
+  Layer empty(w, h, LayerFormat::rgba16f);
+  empty.make_transparent();
+  check({&full_float}, "full-frame float");
+  check({&full_half}, "full-frame half");
+  check({&odd_float}, "odd window float");
+  check({&odd_half}, "odd window half");
+  check({&empty}, "empty window");
+  check({&odd_float, &odd_half}, "two layers");
+}
