@@ -769,16 +769,19 @@ TEST(Vshost, KilledMidRunLeavesOnlyWholeRecordsAndWholeFrames) {
   ASSERT_GE(rec.size(), 5u);
   for (size_t t = 0; t < rec.size(); ++t) EXPECT_EQ(rec[t]["tick"], t);
   // Every EXR under its final name is complete (atomic rename); only a temporary may be partial.
-  int frames = 0;
   for (const auto& e : fs::directory_iterator(out)) {
     const std::string n = e.path().filename().string();
     if (n.rfind("frame_", 0) == 0 && e.path().extension() == ".exr") {
-      ++frames;
       EXPECT_NO_THROW(read_part(e.path().string(), "avatar")) << n;
     }
   }
-  // Each record is written after its frame, so every record has its frame.
-  EXPECT_GE(frames, static_cast<int>(rec.size()));
+  // Each record is written after its frame, so every record has its frame — except a
+  // --realtime tick whose output frame was dropped (a busy machine), which says so.
+  for (size_t t = 0; t < rec.size(); ++t) {
+    char name[48];
+    std::snprintf(name, sizeof name, "frame_%06zu.exr", t);
+    EXPECT_EQ(fs::exists(fs::path(out) / name), !rec[t]["output_dropped"].get<bool>()) << name;
+  }
 }
 
 // ---- ABI 1.1: data window, half layers, pixel aspect; 1.0 plugins unchanged ----------
