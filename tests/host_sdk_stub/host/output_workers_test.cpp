@@ -174,9 +174,9 @@ TEST(HostOutputWorkers, WritersRunAtTheLowerPriorityAndWhatTheyStartInheritsIt) 
 
 TEST(HostOutputWorkers, AFailingRecordStartReachesTheTickThread) {
   OutputWorkers w(4, 4, 1, 2, false, [](const OutputFrame&) {}, {}, 0, [] { throw Error("pool: cannot start"); });
-  OutputFrame* f = w.acquire();
   try {
-    w.submit(f);
+    // The error reaches whichever of these comes after the record thread failed.
+    w.submit(w.acquire());
     w.drain();
     FAIL() << "no error";
   } catch (const Error& e) {
