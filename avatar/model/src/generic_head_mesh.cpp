@@ -394,6 +394,19 @@ void compact(SkinBuild& skin) {
     for (uint32_t& v : ear.rim) v = remap[v];
 }
 
+// The faces of a closed pole-to-pole surface (eyeball, ellipsoid): vertex 0 is the front
+// pole, then rings − 1 rings of `segs` vertices each, then the back pole at `back`.
+void add_pole_to_pole_faces(render::Mesh& m, int rings, int segs, uint32_t back) {
+  auto at = [&](int i, int s) { return static_cast<uint32_t>(1 + (i - 1) * segs + (s % segs)); };
+  for (int s = 0; s < segs; ++s) add_tri(m, 0, at(1, s), at(1, s + 1));
+  for (int i = 1; i + 1 < rings; ++i)
+    for (int s = 0; s < segs; ++s) {
+      add_tri(m, at(i, s), at(i + 1, s), at(i + 1, s + 1));
+      add_tri(m, at(i, s), at(i + 1, s + 1), at(i, s + 1));
+    }
+  for (int s = 0; s < segs; ++s) add_tri(m, at(rings - 1, s), back, at(rings - 1, s + 1));
+}
+
 render::Mesh make_eyeball(float centre_x, float centre_z) {
   render::Mesh m;
   const int rings = 20, segs = 32;
@@ -411,14 +424,7 @@ render::Mesh make_eyeball(float centre_x, float centre_z) {
   const uint32_t back = static_cast<uint32_t>(m.positions.size());
   m.positions.push_back({centre_x, kEyeY, centre_z - kEyeR});
   m.uvs.push_back({kEyeU + 0.09f, kEyeV});
-  auto at = [&](int i, int s) { return static_cast<uint32_t>(1 + (i - 1) * segs + (s % segs)); };
-  for (int s = 0; s < segs; ++s) add_tri(m, 0, at(1, s), at(1, s + 1));
-  for (int i = 1; i + 1 < rings; ++i)
-    for (int s = 0; s < segs; ++s) {
-      add_tri(m, at(i, s), at(i + 1, s), at(i + 1, s + 1));
-      add_tri(m, at(i, s), at(i + 1, s + 1), at(i, s + 1));
-    }
-  for (int s = 0; s < segs; ++s) add_tri(m, at(rings - 1, s), back, at(rings - 1, s + 1));
+  add_pole_to_pole_faces(m, rings, segs, back);
   const glm::vec3 c(centre_x, kEyeY, centre_z);
   orient(m, [c](glm::vec3 p) { return p - c; });
   return m;
@@ -466,14 +472,7 @@ render::Mesh make_ellipsoid(glm::vec3 centre, glm::vec3 radii, glm::vec2 uv0) {
   const uint32_t back = static_cast<uint32_t>(m.positions.size());
   m.positions.push_back(centre - glm::vec3(0, 0, radii.z));
   m.uvs.push_back(uv0 + glm::vec2(0.06f, 0));
-  auto at = [&](int i, int s) { return static_cast<uint32_t>(1 + (i - 1) * segs + (s % segs)); };
-  for (int s = 0; s < segs; ++s) add_tri(m, 0, at(1, s), at(1, s + 1));
-  for (int i = 1; i + 1 < rings; ++i)
-    for (int s = 0; s < segs; ++s) {
-      add_tri(m, at(i, s), at(i + 1, s), at(i + 1, s + 1));
-      add_tri(m, at(i, s), at(i + 1, s + 1), at(i, s + 1));
-    }
-  for (int s = 0; s < segs; ++s) add_tri(m, at(rings - 1, s), back, at(rings - 1, s + 1));
+  add_pole_to_pole_faces(m, rings, segs, back);
   orient(m, [centre](glm::vec3 p) { return p - centre; });
   return m;
 }

@@ -28,18 +28,24 @@ const char* egl_error_name(EGLint code) {
   }
 }
 
+// Shaders and programs report failure alike: a status flag, then an info log. On
+// failure the object is deleted and the log becomes the error.
+void require_status(GLuint object, GLenum status, void (*get_iv)(GLuint, GLenum, GLint*),
+                    void (*get_log)(GLuint, GLsizei, GLsizei*, GLchar*), void (*destroy)(GLuint), const char* what) {
+  GLint ok = 0;
+  get_iv(object, status, &ok);
+  if (ok) return;
+  char log[2048] = {};
+  get_log(object, sizeof log, nullptr, log);
+  destroy(object);
+  throw Error(std::string("render: ") + what + " failed: " + log);
+}
+
 GLuint compile(GLenum type, const char* source) {
   GLuint shader = glCreateShader(type);
   glShaderSource(shader, 1, &source, nullptr);
   glCompileShader(shader);
-  GLint ok = 0;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[2048];
-    glGetShaderInfoLog(shader, sizeof log, nullptr, log);
-    glDeleteShader(shader);
-    throw Error(std::string("render: shader compile failed: ") + log);
-  }
+  require_status(shader, GL_COMPILE_STATUS, glGetShaderiv, glGetShaderInfoLog, glDeleteShader, "shader compile");
   return shader;
 }
 
@@ -105,14 +111,7 @@ GLuint link_program(const char* vertex_source, const char* fragment_source) {
   glLinkProgram(program);
   glDeleteShader(vs);
   glDeleteShader(fs);
-  GLint ok = 0;
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[2048];
-    glGetProgramInfoLog(program, sizeof log, nullptr, log);
-    glDeleteProgram(program);
-    throw Error(std::string("render: shader link failed: ") + log);
-  }
+  require_status(program, GL_LINK_STATUS, glGetProgramiv, glGetProgramInfoLog, glDeleteProgram, "shader link");
   return program;
 }
 
