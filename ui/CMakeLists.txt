@@ -8,13 +8,13 @@ faceover_library(faceover_studio ALIAS faceover::studio
           src/build_page.cpp src/avatar_preview.cpp
           src/tracking_session.cpp src/plots.cpp src/calibration_page.cpp
           src/overrides_page.cpp src/monitor_page.cpp src/main_window.cpp
-          src/images.cpp src/operator_message.cpp
+          src/images.cpp src/operator_line.cpp
           include/faceover/studio/markup_document.h include/faceover/studio/markup_view.h
           include/faceover/studio/markup_page.h include/faceover/studio/build_page.h
           include/faceover/studio/avatar_preview.h include/faceover/studio/tracking_session.h
           include/faceover/studio/plots.h include/faceover/studio/calibration_page.h
           include/faceover/studio/overrides_page.h include/faceover/studio/monitor_page.h
-          include/faceover/studio/main_window.h
+          include/faceover/studio/main_window.h include/faceover/studio/operator_line.h
   PUBLIC_LIBS Qt6::Widgets faceover::model faceover::puppet faceover::render faceover::tracker faceover::capture
               faceover::anim faceover::colour faceover::support
   PRIVATE_LIBS opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads)

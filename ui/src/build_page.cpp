@@ -15,7 +15,6 @@
 #include <QPushButton>
 #include <QVBoxLayout>
 
-#include "operator_message.h"
 
 #include <filesystem>
 
@@ -54,8 +53,6 @@ BuildPage::BuildPage(QWidget* parent) : QWidget(parent) {
   log_ = new QPlainTextEdit(this);
   log_->setReadOnly(true);
   log_->setMaximumBlockCount(200);
-  message_ = new QLabel(this);
-  message_->setWordWrap(true);
   preview_ = new AvatarPreview(this);
 
   auto* form = new QFormLayout;
@@ -80,7 +77,7 @@ BuildPage::BuildPage(QWidget* parent) : QWidget(parent) {
   main->addWidget(preview_, 1);
   auto* top = new QVBoxLayout(this);
   top->addLayout(main, 1);
-  top->addWidget(message_);
+  top->addWidget(line_.label());
 
   connect(browse, &QPushButton::clicked, this, [this] {
     if (auto p = QFileDialog::getOpenFileName(this, "Mark-up", {}, "Mark-up (*.json)"); !p.isEmpty()) set_markup_file(p);
@@ -107,10 +104,8 @@ QString BuildPage::markup_file() const { return markup_->text(); }
 int BuildPage::progress_percent() const { return bar_->value(); }
 
 void BuildPage::tell(const QString& message, bool error) {
-  last_message_ = message;
-  last_was_error_ = error;
+  line_.tell(message, error);
   emit status(message);
-  show_operator_message(this, message_, "avatar build", message, error);
 }
 
 bool BuildPage::start_build() {

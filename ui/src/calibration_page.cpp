@@ -12,7 +12,6 @@
 #include <QPushButton>
 #include <QVBoxLayout>
 
-#include "operator_message.h"
 
 #include "faceover/studio/plots.h"
 
@@ -45,8 +44,6 @@ CalibrationPage::CalibrationPage(TrackingSession* session, QWidget* parent) : QW
   left_ = new ImageView("left eye template", this);
   right_ = new ImageView("right eye template", this);
   readout_ = new QLabel(this);
-  message_ = new QLabel(this);
-  message_->setWordWrap(true);
 
   auto* top = new QHBoxLayout;
   top->addWidget(new QLabel("Camera", this));
@@ -134,7 +131,7 @@ CalibrationPage::CalibrationPage(TrackingSession* session, QWidget* parent) : QW
   auto* v = new QVBoxLayout(this);
   v->addLayout(top);
   v->addLayout(body, 1);
-  v->addWidget(message_);
+  v->addWidget(line_.label());
 
   connect(open, &QPushButton::clicked, this, [this] { open_camera(spec_->text()); });
   connect(close, &QPushButton::clicked, this, [this] { close_camera(); });
@@ -151,10 +148,8 @@ CalibrationPage::CalibrationPage(TrackingSession* session, QWidget* parent) : QW
 }
 
 void CalibrationPage::tell(const QString& message, bool error) {
-  last_message_ = message;
-  last_was_error_ = error;
+  line_.tell(message, error);
   emit status(message);
-  show_operator_message(this, message_, "calibration", message, error);
 }
 
 void CalibrationPage::open_camera(const QString& spec, bool pace) {

@@ -9,7 +9,6 @@
 #include <QSplitter>
 #include <QVBoxLayout>
 
-#include "operator_message.h"
 
 #include "faceover/studio/markup_view.h"
 
@@ -20,8 +19,6 @@ MarkupPage::MarkupPage(QWidget* parent) : QWidget(parent) {
   side_ = new MarkupView(&doc_, Photo::Side, this);
   example_ = new ExampleDiagram(this);
   list_ = new QListWidget(this);
-  message_ = new QLabel(this);
-  message_->setWordWrap(true);
 
   auto* buttons = new QHBoxLayout;
   auto button = [&](const QString& text, auto fn) {
@@ -72,7 +69,7 @@ MarkupPage::MarkupPage(QWidget* parent) : QWidget(parent) {
   auto* top = new QVBoxLayout(this);
   top->addLayout(buttons);
   top->addLayout(views, 1);
-  top->addWidget(message_);
+  top->addWidget(line_.label());
 
   connect(&doc_, &MarkupDocument::changed, this, &MarkupPage::refresh_list);
   connect(list_, &QListWidget::currentRowChanged, this, [this](int row) {
@@ -110,10 +107,8 @@ void MarkupPage::refresh_list() {
 }
 
 void MarkupPage::tell(const QString& message, bool error) {
-  last_message_ = message;
-  last_was_error_ = error;
+  line_.tell(message, error);
   emit status(message);
-  show_operator_message(this, message_, "mark-up", message, error);
 }
 
 bool MarkupPage::open_photo(Photo photo, const QString& path) {

@@ -9,7 +9,6 @@
 #include <QPushButton>
 #include <QVBoxLayout>
 
-#include "operator_message.h"
 
 #include <cmath>
 
@@ -34,7 +33,6 @@ MonitorPage::MonitorPage(TrackingSession* session, QWidget* parent) : QWidget(pa
   for (int n = 48; n <= 50; ++n) pose_faps_->add_series(QString("FAP%1").arg(n), series_colour(static_cast<std::size_t>(n - 48)));
   readout_ = new QLabel(this);
   readout_->setStyleSheet("font-family: monospace;");
-  message_ = new QLabel(this);
   preview_ = new AvatarPreview(this, 320);
   auto* load = new QPushButton("Load avatar…", this);
   connect(load, &QPushButton::clicked, this, [this] {
@@ -60,11 +58,10 @@ MonitorPage::MonitorPage(TrackingSession* session, QWidget* parent) : QWidget(pa
   body->addLayout(right, 2);
   auto* v = new QVBoxLayout(this);
   v->addLayout(body, 1);
-  v->addWidget(message_);
+  v->addWidget(line_.label());
   connect(session_, &TrackingSession::report, this, &MonitorPage::show_report);
   connect(preview_, &AvatarPreview::error, this, [this](const QString& m) {
-    last_message_ = m;
-    message_->setText(m);
+    line_.show(m);
     emit status(m);
   });
   readout_->setText("no camera: open one on the calibration screen");
@@ -75,13 +72,10 @@ bool MonitorPage::load_avatar(const QString& dir) {
     const auto pkg = faceover::model::load_package(dir.toStdString());
     preview_->set_avatar(pkg);
   } catch (const std::exception& e) {
-    last_message_ = QString("avatar not loaded: %1").arg(e.what());
-    show_operator_message(this, message_, "monitor", last_message_, true);
+    line_.tell(QString("avatar not loaded: %1").arg(e.what()), true);
     return false;
   }
-  last_message_ = "avatar: " + dir;
-  message_->setText(last_message_);
-  message_->setStyleSheet("");
+  line_.tell("avatar: " + dir, false);
   return true;
 }
 

@@ -11,7 +11,6 @@
 #include <QSpinBox>
 #include <QVBoxLayout>
 
-#include "operator_message.h"
 
 #include "faceover/anim/dynamics.h"
 #include "faceover/studio/plots.h"
@@ -93,8 +92,6 @@ OverridesPage::OverridesPage(TrackingSession* session, QWidget* parent) : QWidge
   buttons->addWidget(save);
   buttons->addWidget(reset);
   buttons->addStretch();
-  message_ = new QLabel(this);
-  message_->setWordWrap(true);
   auto* v = new QVBoxLayout(this);
   auto* intro = new QLabel("Per-AU overrides, applied before the FIR: y = 1 − (1 − max(x + offset, 0)·gain)^gamma. "
                           "The plugin applies the saved ones from the next tick after its 'profile' parameter is set; "
@@ -106,7 +103,7 @@ OverridesPage::OverridesPage(TrackingSession* session, QWidget* parent) : QWidge
   v->addLayout(cap_row);
   v->addLayout(buttons);
   v->addStretch();
-  v->addWidget(message_);
+  v->addWidget(line_.label());
   changed();
 }
 
@@ -167,10 +164,8 @@ void OverridesPage::changed() {
 }
 
 void OverridesPage::tell(const QString& message, bool error) {
-  last_message_ = message;
-  last_was_error_ = error;
+  line_.tell(message, error);
   emit status(message);
-  show_operator_message(this, message_, "overrides", message, error);
 }
 
 bool OverridesPage::save_to_profile(const QString& path) {

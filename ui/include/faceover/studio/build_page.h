@@ -23,6 +23,8 @@ class QProgressBar;
 class QPushButton;
 class QPlainTextEdit;
 
+#include "faceover/studio/operator_line.h"
+
 namespace faceover::studio {
 
 class AvatarPreview;
@@ -44,8 +46,8 @@ class BuildPage : public QWidget {
   bool save_package(const QString& dir);
   [[nodiscard]] int progress_percent() const;
   [[nodiscard]] bool has_result() const { return has_result_; }
-  [[nodiscard]] QString last_message() const { return last_message_; }
-  [[nodiscard]] bool last_was_error() const { return last_was_error_; }
+  [[nodiscard]] QString last_message() const { return line_.last_message(); }
+  [[nodiscard]] bool last_was_error() const { return line_.last_was_error(); }
   AvatarPreview* preview() { return preview_; }
 
   /// The percentage reached once the pipeline has printed `line` (0 if unknown).
@@ -73,15 +75,13 @@ class BuildPage : public QWidget {
   QPushButton* cancel_ = nullptr;
   QPushButton* save_ = nullptr;
   QPlainTextEdit* log_ = nullptr;
-  QLabel* message_ = nullptr;
   AvatarPreview* preview_ = nullptr;
   std::unique_ptr<QTemporaryDir> staging_;
   std::thread thread_;
   std::shared_ptr<std::atomic<bool>> cancel_flag_;
   bool running_ = false;
   bool has_result_ = false;
-  QString last_message_;
-  bool last_was_error_ = false;
+  OperatorLine line_{this, "avatar build"};
 };
 
 }  // namespace faceover::studio

@@ -20,6 +20,8 @@ class QLabel;
 class QLineEdit;
 class QPushButton;
 
+#include "faceover/studio/operator_line.h"
+
 namespace faceover::studio {
 
 class ImageView;
@@ -41,8 +43,8 @@ class CalibrationPage : public QWidget {
   bool load_profile(const QString& path);
   bool save_profile(const QString& path);
 
-  [[nodiscard]] QString last_message() const { return last_message_; }
-  [[nodiscard]] bool last_was_error() const { return last_was_error_; }
+  [[nodiscard]] QString last_message() const { return line_.last_message(); }
+  [[nodiscard]] bool last_was_error() const { return line_.last_was_error(); }
   [[nodiscard]] const SessionReport& last_report() const { return last_; }
   ScrollingPlot* au_plot(int index) { return plots_[static_cast<size_t>(index)]; }
 
@@ -60,7 +62,6 @@ class CalibrationPage : public QWidget {
   ImageView* left_ = nullptr;
   ImageView* right_ = nullptr;
   QLabel* readout_ = nullptr;
-  QLabel* message_ = nullptr;
   std::array<ScrollingPlot*, faceover::tracker::kActionUnitCount> plots_{};
   std::array<QDoubleSpinBox*, faceover::tracker::kWrinkleDetectorCount> thresholds_{};
   std::array<QDoubleSpinBox*, faceover::tracker::kWrinkleDetectorCount> cs_{};
@@ -68,8 +69,7 @@ class CalibrationPage : public QWidget {
   std::array<QDoubleSpinBox*, 3> mouth_{};  ///< AU16, AU20, AU26 (kMouthFacs)
   bool edits_loaded_ = false;
   SessionReport last_;
-  QString last_message_;
-  bool last_was_error_ = false;
+  OperatorLine line_{this, "calibration"};
 };
 
 }  // namespace faceover::studio

@@ -16,6 +16,8 @@
 class QLabel;
 class QListWidget;
 
+#include "faceover/studio/operator_line.h"
+
 namespace faceover::studio {
 
 class MarkupView;
@@ -35,8 +37,8 @@ class MarkupPage : public QWidget {
   bool save_markup(const QString& path);
   void select_point(Photo photo, const std::string& fdp);
 
-  [[nodiscard]] QString last_message() const { return last_message_; }
-  [[nodiscard]] bool last_was_error() const { return last_was_error_; }
+  [[nodiscard]] QString last_message() const { return line_.last_message(); }
+  [[nodiscard]] bool last_was_error() const { return line_.last_was_error(); }
 
  signals:
   void status(const QString& message);
@@ -52,9 +54,7 @@ class MarkupPage : public QWidget {
   MarkupView* side_ = nullptr;
   ExampleDiagram* example_ = nullptr;
   QListWidget* list_ = nullptr;
-  QLabel* message_ = nullptr;
-  QString last_message_;
-  bool last_was_error_ = false;
+  OperatorLine line_{this, "mark-up"};
 };
 
 }  // namespace faceover::studio

@@ -18,6 +18,8 @@
 
 class QLabel;
 
+#include "faceover/studio/operator_line.h"
+
 namespace faceover::studio {
 
 class AvatarPreview;
@@ -34,7 +36,7 @@ class MonitorPage : public QWidget {
   [[nodiscard]] QString readout_text() const;
   [[nodiscard]] int reports_seen() const { return reports_; }
   AvatarPreview* preview() { return preview_; }
-  [[nodiscard]] QString last_message() const { return last_message_; }
+  [[nodiscard]] QString last_message() const { return line_.last_message(); }
 
   /// The FAPs plotted: 3 open_jaw, 5 raise_b_midlip, 6 stretch_l_cornerlip, 53 stretch_l_cornerlip_o.
   static constexpr std::array<int, 4> kPlottedFaps = {3, 5, 6, 53};
@@ -54,10 +56,9 @@ class MonitorPage : public QWidget {
   ScrollingPlot* faps_ = nullptr;
   ScrollingPlot* pose_faps_ = nullptr;
   QLabel* readout_ = nullptr;
-  QLabel* message_ = nullptr;
   AvatarPreview* preview_ = nullptr;
   int reports_ = 0;
-  QString last_message_;
+  OperatorLine line_{this, "monitor"};
 };
 
 }  // namespace faceover::studio

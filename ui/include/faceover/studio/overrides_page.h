@@ -19,6 +19,8 @@ class QDoubleSpinBox;
 class QLabel;
 class QSpinBox;
 
+#include "faceover/studio/operator_line.h"
+
 namespace faceover::studio {
 
 class CurvePlot;
@@ -35,8 +37,8 @@ class OverridesPage : public QWidget {
   void set_muted(int facs, bool muted);
   bool save_to_profile(const QString& path);
   bool load_from_profile(const QString& path);
-  [[nodiscard]] QString last_message() const { return last_message_; }
-  [[nodiscard]] bool last_was_error() const { return last_was_error_; }
+  [[nodiscard]] QString last_message() const { return line_.last_message(); }
+  [[nodiscard]] bool last_was_error() const { return line_.last_was_error(); }
   /// The delay label of AU index i ("3 frames").
   [[nodiscard]] QString delay_text(int index) const;
 
@@ -57,9 +59,7 @@ class OverridesPage : public QWidget {
   QCheckBox* cap_on_ = nullptr;
   QSpinBox* cap_ = nullptr;
   QLabel* latency_ = nullptr;
-  QLabel* message_ = nullptr;
-  QString last_message_;
-  bool last_was_error_ = false;
+  OperatorLine line_{this, "overrides"};
 };
 
 }  // namespace faceover::studio
