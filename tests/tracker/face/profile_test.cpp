@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "faceover/support/error.h"
 #include "faceover/tracker/tracker.h"
 
@@ -37,12 +39,27 @@ ActorProfile sample_profile() {
   return p;
 }
 
+// The file name the saved JSON at `json_path` gives its `side` ("left"/"right") template.
+std::string template_name(const fs::path& json_path, const std::string& side) {
+  std::ifstream in(json_path);
+  return nlohmann::json::parse(in).at("templates").at(side).get<std::string>();
+}
+
+// Copies the saved profile's templates to the fixed names older trackers wrote
+// (<stem>.left_eye.png, <stem>.right_eye.png), which the hand-written JSONs below name.
+void keep_fixed_names(const fs::path& json_path) {
+  const fs::path dir = json_path.parent_path();
+  const std::string stem = json_path.stem().string();
+  fs::copy_file(dir / template_name(json_path, "left"), dir / (stem + ".left_eye.png"), fs::copy_options::overwrite_existing);
+  fs::copy_file(dir / template_name(json_path, "right"), dir / (stem + ".right_eye.png"), fs::copy_options::overwrite_existing);
+}
+
 TEST(ActorProfile, SaveThenLoadRoundTrips) {
   const fs::path dir = temp_dir("roundtrip");
   const ActorProfile p = sample_profile();
   p.save(dir / "actor.json");
-  EXPECT_TRUE(fs::exists(dir / "actor.left_eye.png"));
-  EXPECT_TRUE(fs::exists(dir / "actor.right_eye.png"));
+  EXPECT_TRUE(fs::exists(dir / template_name(dir / "actor.json", "left")));
+  EXPECT_TRUE(fs::exists(dir / template_name(dir / "actor.json", "right")));
   const ActorProfile q = ActorProfile::load(dir / "actor.json");
   EXPECT_EQ(cv::norm(p.templates.left, q.templates.left, cv::NORM_INF), 0.0);
   EXPECT_EQ(cv::norm(p.templates.right, q.templates.right, cv::NORM_INF), 0.0);
@@ -79,6 +96,7 @@ TEST(ActorProfile, ErrorsNameTheFileAndTheField) {
   write(dir / "fmt.json", R"({"format": "something", "version": 1})");
   EXPECT_NE(error_of(dir / "fmt.json").find("format"), std::string::npos);
   sample_profile().save(dir / "ok.json");
+  keep_fixed_names(dir / "ok.json");
   write(dir / "no_es.json",
         R"({"format": "faceover.actor_profile", "version": 2, "templates": {"left": "ok.left_eye.png", "right": "ok.right_eye.png"}})");
   EXPECT_NE(error_of(dir / "no_es.json").find("templates.eye_separation_px"), std::string::npos);
@@ -94,6 +112,7 @@ TEST(ActorProfile, ErrorsNameTheFileAndTheField) {
 TEST(ActorProfile, OtherVersionsAreRefusedWithTheReason) {
   const fs::path dir = temp_dir("versions");
   sample_profile().save(dir / "ok.json");
+  keep_fixed_names(dir / "ok.json");
   const std::string templates = R"("templates": {"left": "ok.left_eye.png", "right": "ok.right_eye.png", "eye_separation_px": 40})";
   write(dir / "v1.json", R"({"format": "faceover.actor_profile", "version": 1, )" + templates + "}");
   EXPECT_NE(error_of(dir / "v1.json").find("version 1 was written by an older tracker"), std::string::npos)
@@ -156,6 +175,7 @@ TEST(ActorProfile, MouthAuThresholdsRoundTripAndVersion2StillLoads) {
   EXPECT_DOUBLE_EQ(tracker.profile().mouth_aus->pucker_min_height, 0.09);
   // A version-2 file (written before the thresholds were stored) loads without them, and
   // the tracker's configuration applies.
+  keep_fixed_names(dir / "a.json");
   const std::string templates = R"("templates": {"left": "a.left_eye.png", "right": "a.right_eye.png", "eye_separation_px": 40})";
   write(dir / "v2.json", R"({"format": "faceover.actor_profile", "version": 2, )" + templates + "}");
   const ActorProfile old = ActorProfile::load(dir / "v2.json");
@@ -175,6 +195,31 @@ TEST(ActorProfile, SavingWithoutTemplatesIsAnError) {
   const fs::path dir = temp_dir("empty");
   EXPECT_THROW(ActorProfile{}.save(dir / "x.json"), faceover::Error);
   EXPECT_FALSE(fs::exists(dir / "x.json"));
+  fs::remove_all(dir);
+}
+
+// A save that fails after the new images are written but before the JSON is replaced
+// (here: a kept key that is not JSON) leaves the previous profile loading whole, with
+// its own templates; a save that succeeds removes the images nothing names any more.
+TEST(ActorProfile, AFailedSaveLeavesThePreviousProfileWhole) {
+  const fs::path dir = temp_dir("failed_save");
+  const ActorProfile before = sample_profile();
+  before.save(dir / "actor.json");
+  ActorProfile changed = sample_profile();  // new random templates
+  ASSERT_GT(cv::norm(before.templates.left, changed.templates.left, cv::NORM_INF), 0.0);
+  changed.unknown_keys_json = "{ not json";
+  EXPECT_THROW(changed.save(dir / "actor.json"), faceover::Error);
+  const ActorProfile after = ActorProfile::load(dir / "actor.json");
+  EXPECT_EQ(cv::norm(before.templates.left, after.templates.left, cv::NORM_INF), 0.0) << "the old left template was replaced";
+  EXPECT_EQ(cv::norm(before.templates.right, after.templates.right, cv::NORM_INF), 0.0) << "the old right template was replaced";
+
+  changed.unknown_keys_json.clear();
+  changed.save(dir / "actor.json");
+  int pngs = 0;
+  for (const auto& e : fs::directory_iterator(dir)) pngs += e.path().extension() == ".png";
+  EXPECT_EQ(pngs, 2) << "only the two templates the new JSON names are left";
+  const ActorProfile now = ActorProfile::load(dir / "actor.json");
+  EXPECT_EQ(cv::norm(changed.templates.left, now.templates.left, cv::NORM_INF), 0.0);
   fs::remove_all(dir);
 }
 

@@ -1,8 +1,11 @@
 #include "faceover/tracker/profile.h"
 
+#include <cstdio>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -140,20 +143,53 @@ ActorProfile ActorProfile::load(const fs::path& path) {
   return p;
 }
 
+namespace {
+// Removes this profile's template images (<stem>.<role>[.<hash>].png, the older
+// unhashed names included) that the JSON just written does not name. Best effort: an
+// image that cannot be removed is only a leftover file.
+void remove_stale_images(const fs::path& path, const std::set<std::string>& keep) {
+  const std::string stem = path.stem().string();
+  std::error_code ec;
+  const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string n = e.path().filename().string();
+    if (keep.count(n) || e.path().extension() != ".png") continue;
+    for (const char* role : {".left_eye.", ".right_eye.", ".nose."})
+      if (n.rfind(stem + role, 0) == 0 && n.size() > stem.size()) {
+        const std::string rest = n.substr(stem.size() + std::string(role).size());
+        // "png" (the old fixed name) or "<16 hex digits>.png"
+        if (rest == "png" || (rest.size() == 20 && rest.find_first_not_of("0123456789abcdef") == 16)) {
+          fs::remove(e.path(), ec);
+          break;
+        }
+      }
+  }
+}
+}  // namespace
+
 void ActorProfile::save(const fs::path& path) const {
   if (!templates.valid()) fail(path, "cannot save: no valid eye templates");
   const std::string stem = path.stem().string();
-  const std::string left_name = stem + ".left_eye.png", right_name = stem + ".right_eye.png";
-  auto png = [&](const cv::Mat& img, const std::string& name) {
+  // Each image is named after its content (<stem>.<role>.<hash>.png), so writing a new
+  // profile over an old one never touches the images the old JSON names: if the save
+  // fails before the JSON is replaced, the old profile still loads whole. Images no
+  // JSON names any more are removed once the new JSON is in place.
+  std::set<std::string> written;
+  auto png = [&](const cv::Mat& img, const std::string& role) {
     std::vector<uchar> buf;
-    if (!cv::imencode(".png", img, buf)) fail(path, "cannot encode " + name);
-    faceover::write_file_atomic(path.parent_path() / name, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
+    if (!cv::imencode(".png", img, buf)) fail(path, "cannot encode the " + role + " template");
+    const std::string_view bytes(reinterpret_cast<const char*>(buf.data()), buf.size());
+    char hash[17];
+    std::snprintf(hash, sizeof hash, "%016zx", std::hash<std::string_view>{}(bytes));
+    const std::string name = stem + "." + role + "." + hash + ".png";
+    faceover::write_file_atomic(path.parent_path() / name, bytes);
+    written.insert(name);
+    return name;
   };
-  png(templates.left, left_name);
-  png(templates.right, right_name);
-  const std::string nose_name = stem + ".nose.png";
+  const std::string left_name = png(templates.left, "left_eye");
+  const std::string right_name = png(templates.right, "right_eye");
   const bool with_nose = !nose_template.empty() && point_neutral.valid();
-  if (with_nose) png(nose_template, nose_name);
+  const std::string nose_name = with_nose ? png(nose_template, "nose") : std::string();
   json j = json::object();
   if (!unknown_keys_json.empty()) {
     try {
@@ -198,6 +234,7 @@ void ActorProfile::save(const fs::path& path) const {
     j["detectors"] = d;
   }
   faceover::write_file_atomic(path, j.dump(2) + "\n");
+  remove_stale_images(path, written);
 }
 
 }  // namespace faceover::tracker

@@ -2,10 +2,13 @@
 // actor (eye templates, neutral head, skin model, detector thresholds), saved so a
 // later session starts tracking at once instead of cold-starting.
 //
-// On disk: `<name>.json` (nlohmann_json) plus the two templates as PNG files beside
-// it, `<stem>.left_eye.png` and `<stem>.right_eye.png`, named in the JSON. Every file is
-// written atomically (faceover/support/atomic_file.h); the PNGs first, the JSON last,
-// so a reader never sees a JSON that names missing templates.
+// On disk: `<name>.json` (nlohmann_json) plus the templates as PNG files beside it,
+// named in the JSON and after their content (`<stem>.left_eye.<hash>.png`, likewise
+// `right_eye` and `nose`). Every file is written atomically (faceover/support/
+// atomic_file.h); the PNGs first, the JSON last, so a reader never sees a JSON that
+// names missing templates, and a save that fails part-way leaves the previous profile
+// loading whole (new images never replace the ones its JSON names). Images no JSON of
+// this stem names any more are removed after the JSON is written.
 // Errors: load() and save() throw faceover::Error naming the file and the field.
 //
 // Versions: `version` is the profile format this tracker writes (kProfileVersion, 3).
