@@ -146,7 +146,10 @@ TEST(HostOutputWorkers, WritersRunAtTheLowerPriorityAndWhatTheyStartInheritsIt) 
     return ::getpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)));
   };
   const int tick_nice = nice_of_this_thread();
-  if (tick_nice + 5 > 19) GTEST_SKIP() << "already at nice " << tick_nice;
+  // The kernel caps nice at 19: when the test run itself is already at nice 15 or more
+  // (e.g. started under `nice -n 15`), a writer 5 steps lower cannot be told apart from
+  // the tick thread, so there is nothing to measure. CI and scripts/test run at nice 0.
+  if (tick_nice + 5 > 19) GTEST_SKIP() << "already at nice " << tick_nice << "; the kernel caps nice at 19";
   std::atomic<int> record_nice{-100}, monitor_nice{-100}, started_nice{-100}, frames_before_start{-1};
   std::atomic<int> frames{0};
   {
