@@ -34,7 +34,9 @@ double process_cpu_us() {
   return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) * 1e-3;
 }
 
-// Args: width, height, layer format (VSP_PIX_*), antialias factor.
+// Args: width, height, layer format (VSP_PIX_*), antialias factor, head height in % of
+// the frame (0 = the default), back-face culling, antialiasing method
+// (render::Antialiasing: 2 multisample the whole draw, 3 the silhouette only).
 void BM_AvatarStages(benchmark::State& state) {
   const auto w = static_cast<uint32_t>(state.range(0)), h = static_cast<uint32_t>(state.range(1));
   const auto format = static_cast<uint32_t>(state.range(2));
@@ -43,6 +45,7 @@ void BM_AvatarStages(benchmark::State& state) {
   if (state.range(4) > 0) settings.head_height = static_cast<double>(state.range(4)) / 100.0;
   settings.cull_back_faces = state.range(5) != 0;
   AvatarLayer avatar(nullptr, "faceover://default", "", FrameFormat{w, h, 1.0});
+  avatar.set_antialiasing_method(static_cast<faceover::render::Antialiasing>(state.range(6)));
   const size_t bpp = format == VSP_PIX_RGBA16F ? 8 : 16;
   std::vector<uint8_t> pixels(size_t{w} * h * bpp);
   faceover::anim::FapFrame frame;
@@ -121,14 +124,17 @@ void BM_AvatarTextureToWorking(benchmark::State& state) {
 
 BENCHMARK(BM_MemcpyFullFrameFloat)->Args({1280, 720})->Args({1920, 1080})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AvatarStages)
-    ->Args({1280, 720, VSP_PIX_RGBA16F, 2, 0, 1})
-    ->Args({1920, 1080, VSP_PIX_RGBA16F, 2, 0, 1})
-    ->Args({1920, 1080, VSP_PIX_RGBA32F, 2, 0, 1})
-    ->Args({1920, 1080, VSP_PIX_RGBA16F, 1, 0, 1})
-    ->Args({1920, 1080, VSP_PIX_RGBA16F, 1, 0, 0})
-    ->Args({1920, 1080, VSP_PIX_RGBA16F, 1, 5, 1})
-    ->Args({1920, 1080, VSP_PIX_RGBA16F, 1, 5, 0})
-    ->Args({1920, 1080, VSP_PIX_RGBA16F, 4, 5, 1})
+    ->Args({1280, 720, VSP_PIX_RGBA16F, 2, 0, 1, 3})
+    ->Args({1280, 720, VSP_PIX_RGBA16F, 2, 0, 1, 2})
+    ->Args({1280, 720, VSP_PIX_RGBA16F, 1, 0, 1, 3})
+    ->Args({1920, 1080, VSP_PIX_RGBA16F, 2, 0, 1, 3})
+    ->Args({1920, 1080, VSP_PIX_RGBA16F, 2, 0, 1, 2})
+    ->Args({1920, 1080, VSP_PIX_RGBA32F, 2, 0, 1, 3})
+    ->Args({1920, 1080, VSP_PIX_RGBA16F, 1, 0, 1, 3})
+    ->Args({1920, 1080, VSP_PIX_RGBA16F, 1, 0, 0, 3})
+    ->Args({1920, 1080, VSP_PIX_RGBA16F, 1, 5, 1, 3})
+    ->Args({1920, 1080, VSP_PIX_RGBA16F, 1, 5, 0, 3})
+    ->Args({1920, 1080, VSP_PIX_RGBA16F, 4, 5, 1, 3})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 BENCHMARK(BM_AvatarClearFullFrame)->Args({1920, 1080})->Unit(benchmark::kMicrosecond);

@@ -107,6 +107,7 @@ struct AvatarLayer::State {
   std::unique_ptr<model::AvatarView> view;
   cv::Size target;
   int supersample = 0;
+  render::Antialiasing method = render::Antialiasing::Silhouette;
 
   void use(std::shared_ptr<const AvatarAsset> next) {
     view.reset();
@@ -121,11 +122,11 @@ struct AvatarLayer::State {
     view.reset();
     if (!renderer || size != target || ss != supersample) {
       renderer.reset();
-      // GL multisampling (ss x ss samples, capped at the driver's maximum) resolved on
-      // the GPU and a half target read back as half: no CPU filter, no float pass.
-      renderer = std::make_unique<render::Renderer>(
-          size.width, size.height,
-          render::TargetOptions{ss, render::Antialiasing::Multisample, render::Precision::Half});
+      // The colour once per pixel and the silhouette's coverage from ss x ss samples
+      // (capped at the driver's maximum), a half target read back as half: on llvmpipe
+      // a third of the cost of multisampling the whole draw (docs/performance.md).
+      renderer = std::make_unique<render::Renderer>(size.width, size.height,
+                                                    render::TargetOptions{ss, method, render::Precision::Half});
       target = size;
       supersample = ss;
     }
@@ -155,6 +156,14 @@ AvatarLayer::~AvatarLayer() {
 }
 
 bool AvatarLayer::ready() { return !thread_->busy(); }
+
+void AvatarLayer::set_antialiasing_method(render::Antialiasing method) {
+  thread_->run([s = state_.get(), method] {
+    s->method = method;
+    s->view.reset();
+    s->renderer.reset();
+  });
+}
 
 void AvatarLayer::set_asset(std::shared_ptr<const AvatarAsset> asset) {
   thread_->run([s = state_.get(), asset = std::move(asset)]() mutable { s->use(std::move(asset)); });
@@ -199,6 +208,7 @@ AvatarTile AvatarLayer::render(const anim::FapFrame& frame, const Settings& sett
     std::vector<render::DrawItem> items = s->view->draw_items(model);
     for (size_t k = 0; k < items.size(); ++k) {
       items[k].cull_back_faces = settings.cull_back_faces;
+      items[k].blend = render::Blend::Opaque;  // skin, eyes and teeth are opaque
       if (k < s->asset->live_indices.size()) items[k].indices = &s->asset->live_indices[k];
     }
     tile.image = s->renderer->render_pixels(items, crop(framing, covered).camera, glm::vec4(0.0f), light);

@@ -79,6 +79,9 @@ class AvatarLayer {
 
   /// False while the avatar is still loading (a live host does not wait for it).
   [[nodiscard]] bool ready();
+  /// The antialiasing method of later renders (default Antialiasing::Silhouette; the
+  /// `antialias` setting is its samples per axis). For bench_plugin's comparisons.
+  void set_antialiasing_method(render::Antialiasing method);
   /// Swaps in another avatar from the next render().
   void set_asset(std::shared_ptr<const AvatarAsset> asset);
   /// Renders the avatar for this tick's chain output with the current settings

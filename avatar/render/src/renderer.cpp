@@ -126,6 +126,19 @@ void main() {
 }
 )";
 
+// The silhouette pass: where any drawn triangle covers a sample, nothing else.
+const char* kCoverageVertexShader = R"(#version 300 es
+layout(location = 0) in vec3 a_pos;
+uniform mat4 u_mvp;
+void main() { gl_Position = u_mvp * vec4(a_pos, 1.0); }
+)";
+
+const char* kCoverageFragmentShader = R"(#version 300 es
+precision mediump float;
+out vec4 o_colour;
+void main() { o_colour = vec4(1.0); }
+)";
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -138,6 +151,13 @@ struct Renderer::Impl {
   // ms_fbo, when multisampling, is what is drawn into and resolved into fbo.
   GLuint fbo = 0, colour_rb = 0, depth_rb = 0;
   GLuint ms_fbo = 0, ms_colour_rb = 0, ms_depth_rb = 0;
+  // Antialiasing::Silhouette: the coverage pass draws into cov_ms_fbo (8-bit, `samples`
+  // samples, no depth) resolved into cov_fbo and read back as cov_readback.
+  GLuint cov_ms_fbo = 0, cov_ms_rb = 0, cov_fbo = 0, cov_rb = 0;
+  GLuint cov_program = 0;
+  GLint cov_u_mvp = -1;
+  GLenum cov_read_format = GL_RGBA;
+  std::vector<uint8_t> cov_readback;
   GLuint program = 0, vao = 0;
   GLuint vbo[4] = {0, 0, 0, 0};
   GLuint ibo = 0;
@@ -150,6 +170,8 @@ struct Renderer::Impl {
   cv::Mat pixels;                 // rows top first: what render_pixels returns
   RenderTimes times;
 
+  [[nodiscard]] bool msaa() const { return samples > 1 && options.method == Antialiasing::Multisample; }
+  [[nodiscard]] bool silhouette() const { return samples > 1 && options.method == Antialiasing::Silhouette; }
   [[nodiscard]] int scale() const { return options.method == Antialiasing::Supersample ? options.antialias : 1; }
 
   static GLuint attach(GLenum attachment, GLenum format, int samples, int w, int h) {
@@ -171,12 +193,12 @@ struct Renderer::Impl {
     glGenFramebuffers(1, &fbo);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
     colour_rb = attach(GL_COLOR_ATTACHMENT0, colour_format, 1, w, h);
-    if (options.method == Antialiasing::Multisample && options.antialias > 1) {
+    if (options.method != Antialiasing::Supersample && options.antialias > 1) {
       GLint max_samples = 1;
       glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
       samples = std::max(1, std::min(options.antialias * options.antialias, static_cast<int>(max_samples)));
     }
-    if (samples > 1) {
+    if (samples > 1 && options.method == Antialiasing::Multisample) {
       if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
         throw Error("render: the float resolve framebuffer is incomplete");
       glGenFramebuffers(1, &ms_fbo);
@@ -189,6 +211,25 @@ struct Renderer::Impl {
       depth_rb = attach(GL_DEPTH_ATTACHMENT, GL_DEPTH_COMPONENT24, 1, w, h);
       if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
         throw Error("render: the float framebuffer is incomplete");
+    }
+    if (samples > 1 && options.method == Antialiasing::Silhouette) {
+      // 8-bit coverage: 4 samples resolve to 0, 64, 128, 191, 255; one byte a sample.
+      glGenFramebuffers(1, &cov_fbo);
+      glBindFramebuffer(GL_FRAMEBUFFER, cov_fbo);
+      cov_rb = attach(GL_COLOR_ATTACHMENT0, GL_R8, 1, w, h);
+      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        throw Error("render: the coverage resolve framebuffer is incomplete");
+      GLint read_format = 0, type = 0;
+      glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_FORMAT, &read_format);
+      glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_TYPE, &type);
+      cov_read_format = read_format == GL_RED && type == GL_UNSIGNED_BYTE ? GL_RED : GL_RGBA;
+      glGenFramebuffers(1, &cov_ms_fbo);
+      glBindFramebuffer(GL_FRAMEBUFFER, cov_ms_fbo);
+      cov_ms_rb = attach(GL_COLOR_ATTACHMENT0, GL_R8, samples, w, h);
+      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        throw Error("render: the " + std::to_string(samples) + "x multisample coverage framebuffer is incomplete");
+      cov_program = link_program(kCoverageVertexShader, kCoverageFragmentShader);
+      cov_u_mvp = glGetUniformLocation(cov_program, "u_mvp");
     }
     // A half target is read back as half when the driver offers that pair (besides
     // RGBA/FLOAT, which every float target allows): half the bytes, no conversion.
@@ -226,7 +267,8 @@ Renderer::Renderer(int width_px, int height_px, const TargetOptions& options) : 
     throw Error("render: image size " + std::to_string(width_px) + "x" + std::to_string(height_px) +
                 " is out of range (1..8192)");
   if (options.antialias < 1 || options.antialias > 4) throw Error("render: antialias (supersample) must be 1..4");
-  if (options.method != Antialiasing::Supersample && options.method != Antialiasing::Multisample)
+  if (options.method != Antialiasing::Supersample && options.method != Antialiasing::Multisample &&
+      options.method != Antialiasing::Silhouette)
     throw Error("render: unknown antialiasing method");
   if (options.precision != Precision::Float32 && options.precision != Precision::Half)
     throw Error("render: unknown precision");
@@ -243,9 +285,11 @@ Renderer::~Renderer() {
   glDeleteBuffers(1, &impl_->ibo);
   glDeleteVertexArrays(1, &impl_->vao);
   glDeleteProgram(impl_->program);
-  for (GLuint rb : {impl_->colour_rb, impl_->depth_rb, impl_->ms_colour_rb, impl_->ms_depth_rb})
+  if (impl_->cov_program) glDeleteProgram(impl_->cov_program);
+  for (GLuint rb : {impl_->colour_rb, impl_->depth_rb, impl_->ms_colour_rb, impl_->ms_depth_rb, impl_->cov_ms_rb,
+                    impl_->cov_rb})
     if (rb) glDeleteRenderbuffers(1, &rb);
-  for (GLuint fb : {impl_->fbo, impl_->ms_fbo})
+  for (GLuint fb : {impl_->fbo, impl_->ms_fbo, impl_->cov_ms_fbo, impl_->cov_fbo})
     if (fb) glDeleteFramebuffers(1, &fb);
 }
 
@@ -321,6 +365,70 @@ ImageRGBA Renderer::render(const std::vector<DrawItem>& items, const Camera& cam
   return result;
 }
 
+namespace {
+
+// Antialiasing::Silhouette's last step, on the single-sampled colour `rgba` (CV_16FC4 or
+// CV_32FC4, premultiplied) and the resolved silhouette coverage `coverage` (CV_8UC1, 255
+// = every sample covered): a pixel the silhouette covers partly gets its own colour,
+// or (when its centre missed every triangle) the mean unpremultiplied colour of the
+// 4-neighbours whose centres were hit, times the coverage. Pixels wholly inside or
+// wholly outside are left as drawn (outside: cleared), so the interior is untouched.
+template <typename T>
+void blend_edges(cv::Mat& rgba, const cv::Mat& coverage) {
+  const int w = rgba.cols, h = rgba.rows;
+  auto px = [&](int x, int y) { return rgba.ptr<T>(y) + 4 * x; };
+  struct Fill {
+    T* p;
+    float rgb[3];
+    float c;
+  };
+  std::vector<Fill> fills;  // outside-centre edge pixels, written after every one is read
+  for (int y = 0; y < h; ++y) {
+    const uint8_t* cov = coverage.ptr<uint8_t>(y);
+    for (int x = 0; x < w; ++x) {
+      const uint8_t c8 = cov[x];
+      T* p = px(x, y);
+      const float a = static_cast<float>(p[3]);
+      if (c8 == 255 && a > 0) continue;
+      if (c8 == 0) {
+        if (a != 0)
+          for (int k = 0; k < 4; ++k) p[k] = T(0.0f);
+        continue;
+      }
+      const float c = static_cast<float>(c8) / 255.0f;
+      if (a > 0) {  // scaling keeps the unpremultiplied colour a neighbour reads below
+        for (int k = 0; k < 4; ++k) p[k] = T(static_cast<float>(p[k]) * c);
+        continue;
+      }
+      Fill f{p, {0, 0, 0}, c};
+      int n = 0;
+      const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
+      for (int k = 0; k < 4; ++k) {
+        if (nx[k] < 0 || ny[k] < 0 || nx[k] >= w || ny[k] >= h) continue;
+        const T* q = px(nx[k], ny[k]);
+        const float qa = static_cast<float>(q[3]);
+        if (qa <= 0) continue;
+        for (int i = 0; i < 3; ++i) f.rgb[i] += static_cast<float>(q[i]) / qa;
+        ++n;
+      }
+      if (n == 0) continue;  // no neighbour's centre was hit: left transparent
+      for (float& v : f.rgb) v /= static_cast<float>(n);
+      fills.push_back(f);
+    }
+  }
+  for (const Fill& f : fills) {
+    for (int i = 0; i < 3; ++i) f.p[i] = T(f.rgb[i] * f.c);
+    f.p[3] = T(f.c);
+  }
+}
+
+void apply_silhouette_coverage(cv::Mat& rgba, const cv::Mat& coverage) {
+  if (rgba.depth() == CV_16F) blend_edges<cv::float16_t>(rgba, coverage);
+  else blend_edges<float>(rgba, coverage);
+}
+
+}  // namespace
+
 cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera& camera, glm::vec4 clear,
                                 const Lighting& lighting) {
   using Clock = std::chrono::steady_clock;
@@ -331,7 +439,7 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
   d.context.make_current();
   const auto t0 = Clock::now();
   const int w = d.view_w * d.scale(), h = d.view_h * d.scale();
-  glBindFramebuffer(GL_FRAMEBUFFER, d.samples > 1 ? d.ms_fbo : d.fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, d.msaa() ? d.ms_fbo : d.fbo);
   glViewport(0, 0, w, h);
   glScissor(0, 0, w, h);  // the clear too stays inside the viewport
   glEnable(GL_SCISSOR_TEST);
@@ -341,7 +449,6 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glUseProgram(d.program);
   glBindVertexArray(d.vao);
-  glEnable(GL_BLEND);
   lighting.validate();
   const glm::vec3 key_dir = glm::normalize(lighting.key.direction_to_light);
   const glm::vec3 fill_dir = glm::normalize(lighting.fill.direction_to_light);
@@ -352,12 +459,26 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
   glUniform3fv(d.u_ambient, 1, glm::value_ptr(lighting.ambient));
   glUniform1i(d.u_tex, 0);
 
+  auto attrib = [&](GLuint index, GLuint buffer, const void* data, size_t count, int comps, glm::vec4 fallback) {
+    if (count == 0) {
+      glDisableVertexAttribArray(index);
+      glVertexAttrib4f(index, fallback.x, fallback.y, fallback.z, fallback.w);
+      return;
+    }
+    glBindBuffer(GL_ARRAY_BUFFER, buffer);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(count * comps * sizeof(float)), data, GL_STREAM_DRAW);
+    glEnableVertexAttribArray(index);
+    glVertexAttribPointer(index, comps, GL_FLOAT, GL_FALSE, 0, nullptr);
+  };
+  auto triangles = [&](size_t k) -> const std::vector<uint32_t>& {
+    return items[k].indices ? *items[k].indices : items[k].mesh->indices;
+  };
   for (size_t k = 0; k < items.size(); ++k) {
     const DrawItem& it = items[k];
     if (!it.mesh) throw Error("render: draw item " + std::to_string(k) + " has no mesh");
     const Mesh& m = *it.mesh;
     m.validate("draw item " + std::to_string(k));
-    const std::vector<uint32_t>& indices = it.indices ? *it.indices : m.indices;
+    const std::vector<uint32_t>& indices = triangles(k);
     if (it.indices) {
       if (indices.size() % 3 != 0) throw Error("render: draw item " + std::to_string(k) + ": index override count is not a multiple of 3");
       for (uint32_t i : indices)
@@ -382,17 +503,6 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, tex);
 
-    auto attrib = [&](GLuint index, GLuint buffer, const void* data, size_t count, int comps, glm::vec4 fallback) {
-      if (count == 0) {
-        glDisableVertexAttribArray(index);
-        glVertexAttrib4f(index, fallback.x, fallback.y, fallback.z, fallback.w);
-        return;
-      }
-      glBindBuffer(GL_ARRAY_BUFFER, buffer);
-      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(count * comps * sizeof(float)), data, GL_STREAM_DRAW);
-      glEnableVertexAttribArray(index);
-      glVertexAttribPointer(index, comps, GL_FLOAT, GL_FALSE, 0, nullptr);
-    };
     attrib(0, d.vbo[0], m.positions.data(), m.positions.size(), 3, glm::vec4(0));
     attrib(1, d.vbo[1], m.normals.data(), m.normals.size(), 3, glm::vec4(0, 0, 1, 0));
     attrib(2, d.vbo[2], m.uvs.data(), m.uvs.size(), 2, glm::vec4(0));
@@ -403,16 +513,44 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
 
     if (it.depth_test) glEnable(GL_DEPTH_TEST); else glDisable(GL_DEPTH_TEST);
     if (it.cull_back_faces) glEnable(GL_CULL_FACE); else glDisable(GL_CULL_FACE);
+    // An opaque item needs no blending: the rasteriser then never reads the target back.
+    if (it.blend == Blend::Opaque) glDisable(GL_BLEND); else glEnable(GL_BLEND);
     if (it.blend == Blend::Additive) glBlendFunc(GL_ONE, GL_ONE);
     else glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices.size()), GL_UNSIGNED_INT, nullptr);
   }
+  if (d.silhouette()) {
+    // The silhouette's coverage: the same triangles, culled the same way, with no depth
+    // test (which triangle shows does not change whether a sample is covered), no
+    // shading and no blending, into the 8-bit multisample target.
+    glBindFramebuffer(GL_FRAMEBUFFER, d.cov_ms_fbo);
+    glClearColor(0, 0, 0, 0);
+    glClear(GL_COLOR_BUFFER_BIT);
+    glUseProgram(d.cov_program);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_BLEND);
+    for (GLuint index : {1u, 2u, 3u}) glDisableVertexAttribArray(index);
+    for (size_t k = 0; k < items.size(); ++k) {
+      const DrawItem& it = items[k];
+      const std::vector<uint32_t>& indices = triangles(k);
+      if (indices.empty()) continue;
+      const glm::mat4 mvp = camera.projection * camera.view * it.model;
+      glUniformMatrix4fv(d.cov_u_mvp, 1, GL_FALSE, glm::value_ptr(mvp));
+      attrib(0, d.vbo[0], it.mesh->positions.data(), it.mesh->positions.size(), 3, glm::vec4(0));
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, d.ibo);
+      glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(uint32_t)),
+                   indices.data(), GL_STREAM_DRAW);
+      if (it.cull_back_faces) glEnable(GL_CULL_FACE); else glDisable(GL_CULL_FACE);
+      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices.size()), GL_UNSIGNED_INT, nullptr);
+    }
+  }
   glFinish();
   const auto t1 = Clock::now();
-  if (d.samples > 1) {
-    // The resolve averages each pixel's samples: coverage-weighted colour and alpha.
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, d.ms_fbo);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, d.fbo);
+  if (d.msaa() || d.silhouette()) {
+    // The resolve averages each pixel's samples: coverage-weighted colour and alpha, or
+    // the silhouette's coverage alone.
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, d.msaa() ? d.ms_fbo : d.cov_ms_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, d.msaa() ? d.fbo : d.cov_fbo);
     glDisable(GL_SCISSOR_TEST);
     glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     glFinish();
@@ -427,7 +565,22 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
   check_gl("render");
 
   // GL's rows are bottom first; flip while copying out.
-  const cv::Mat gl_rows(h, w, half ? CV_16FC4 : CV_32FC4, d.readback.data());
+  cv::Mat gl_rows(h, w, half ? CV_16FC4 : CV_32FC4, d.readback.data());
+  if (d.silhouette()) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, d.cov_fbo);
+    const int channels = d.cov_read_format == GL_RED ? 1 : 4;
+    d.cov_readback.resize(static_cast<size_t>(w) * h * channels);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, w, h, d.cov_read_format, GL_UNSIGNED_BYTE, d.cov_readback.data());
+    check_gl("reading the silhouette coverage");
+    cv::Mat coverage(h, w, channels == 1 ? CV_8UC1 : CV_8UC4, d.cov_readback.data());
+    if (channels == 4) {
+      cv::Mat red;
+      cv::extractChannel(coverage, red, 0);
+      coverage = red;
+    }
+    apply_silhouette_coverage(gl_rows, coverage);
+  }
   cv::Mat full;
   cv::flip(gl_rows, full, 0);
   if (d.scale() > 1) {

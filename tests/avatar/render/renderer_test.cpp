@@ -139,6 +139,64 @@ TEST(Renderer, MultisamplingAntialiasesEdgesLikeSupersampling) {
   EXPECT_NEAR(area_ss, 0.5 * 32 * 32, 4.0);
 }
 
+TEST(Renderer, SilhouetteAntialiasingMatchesMultisamplingOnTheOutline) {
+  // The same slanted edge: the silhouette mode's coverage is the multisampled one
+  // (same 4 samples, same triangles), within 8-bit rounding, and its colour on the
+  // outline is the surface's own colour (unpremultiplied), including the pixels whose
+  // centre the triangle misses, which take their neighbours' colour.
+  Mesh tri;
+  tri.positions = {{0, 0, 0}, {1, 0, 0}, {0.2f, 1, 0}};
+  tri.colours.assign(3, glm::vec4(0.3f, 0.6f, 0.9f, 1.0f));
+  tri.indices = {0, 1, 2};
+  Renderer ms(32, 32, TargetOptions{2, Antialiasing::Multisample, Precision::Float32});
+  Renderer sil(32, 32, TargetOptions{2, Antialiasing::Silhouette, Precision::Float32});
+  Renderer one(32, 32, TargetOptions{1, Antialiasing::Silhouette, Precision::Float32});
+  EXPECT_EQ(sil.samples(), 4);
+  EXPECT_EQ(one.samples(), 1);
+  const ImageRGBA a = ms.render({unlit(&tri)}, Camera::plane(0, 1, 0, 1));
+  const ImageRGBA b = sil.render({unlit(&tri)}, Camera::plane(0, 1, 0, 1));
+  const ImageRGBA c = one.render({unlit(&tri)}, Camera::plane(0, 1, 0, 1));
+  int partial = 0, filled_outside = 0, hard = 0;
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x) {
+      const PixelRGBA p = b.pixel(x, y);
+      EXPECT_NEAR(p.a, a.pixel(x, y).a, 1.0f / 255 + 1e-4f) << x << "," << y;
+      const float hard_a = c.pixel(x, y).a;
+      EXPECT_TRUE(hard_a == 0.0f || hard_a == 1.0f) << "antialias 1 draws hard edges";
+      if (hard_a > 0 && hard_a < 1) ++hard;
+      if (p.a > 0.05f && p.a < 0.95f) {
+        ++partial;
+        EXPECT_NEAR(p.r / p.a, 0.3f, 1e-3f) << x << "," << y;
+        EXPECT_NEAR(p.g / p.a, 0.6f, 1e-3f) << x << "," << y;
+        EXPECT_NEAR(p.b / p.a, 0.9f, 1e-3f) << x << "," << y;
+        if (hard_a == 0) ++filled_outside;
+      }
+    }
+  EXPECT_GE(partial, 32) << "the slanted edge has a partly covered pixel in each row";
+  EXPECT_GT(filled_outside, 0) << "pixels whose centre was missed still get their coverage";
+  EXPECT_EQ(hard, 0);
+}
+
+TEST(Renderer, SilhouetteAntialiasingLeavesTheInteriorAsDrawnSingleSampled) {
+  // Two overlapping opaque quads, one in front: inside the silhouette every pixel is the
+  // single-sampled colour (bit for bit), so only the outline is touched.
+  const Mesh back = quad(0.1f, 0.1f, 0.9f, 0.9f);
+  const Mesh front = quad(0.3f, 0.3f, 0.7f, 0.7f, 0.5f, {0.5f, 0.25f, 0.125f, 1.0f});
+  Renderer sil(40, 40, TargetOptions{2, Antialiasing::Silhouette, Precision::Half});
+  Renderer one(40, 40, TargetOptions{1, Antialiasing::Silhouette, Precision::Half});
+  DrawItem b = unlit(&back), f = unlit(&front);
+  b.blend = f.blend = Blend::Opaque;
+  const Camera cam = Camera::orthographic({0.5f, 0.5f, 2}, {0.5f, 0.5f, 0}, {0, 1, 0}, 1, 1, 0.1f, 5);
+  cv::Mat s, o;
+  sil.render_pixels({b, f}, cam).convertTo(s, CV_32F);
+  one.render_pixels({b, f}, cam).convertTo(o, CV_32F);
+  for (int y = 6; y < 34; ++y)
+    for (int x = 6; x < 34; ++x)
+      for (int k = 0; k < 4; ++k) ASSERT_EQ(s.at<cv::Vec4f>(y, x)[k], o.at<cv::Vec4f>(y, x)[k]) << x << "," << y;
+  EXPECT_FLOAT_EQ(s.at<cv::Vec4f>(20, 20)[0], 0.5f) << "the front quad is on top";
+  EXPECT_EQ(s.at<cv::Vec4f>(1, 1)[3], 0.0f);
+}
+
 TEST(Renderer, HalfTargetIsReadBackAsHalfWithinHalfPrecision) {
   Mesh tri;
   tri.positions = {{0, 0, 0}, {1, 0, 0}, {0.3f, 1, 0}};

@@ -24,7 +24,15 @@
 //       Antialiasing::Multisample draws into a GL multisample renderbuffer of n^2
 //       samples (capped at the driver's GL_MAX_SAMPLES: 4 on llvmpipe) resolved with
 //       glBlitFramebuffer: coverage and depth per sample, shading once per pixel, no
-//       CPU filter; what the live layer uses.
+//       CPU filter.
+//       Antialiasing::Silhouette draws the colour single-sampled at 1x, then the same
+//       triangles again (same culling, no depth, no shading) into an 8-bit multisample
+//       target of n^2 samples (capped as above) whose resolve is the silhouette's
+//       coverage; pixels on the silhouette are scaled by it, and those whose centre
+//       missed every triangle take the mean colour of the 4-neighbours that were hit.
+//       The outline is antialiased like Multisample's; edges inside the silhouette (an
+//       ear over the cheek) are not. What the live layer uses: on llvmpipe it costs a
+//       fraction of Multisample (docs/performance.md).
 //   - Precision: Float32 renders into RGBA32F; Half into RGBA16F and reads it back as
 //     half floats directly when the driver's GL_IMPLEMENTATION_COLOR_READ_TYPE allows
 //     (llvmpipe does), else as floats converted on the CPU.
@@ -78,6 +86,8 @@ enum class Shading : uint32_t {
 enum class Blend : uint32_t {
   Over = 1,      ///< premultiplied over what is already drawn
   Additive = 2,  ///< added to what is already drawn (for weighted texture bakes)
+  Opaque = 3,    ///< replaces what is drawn (no blending: the rasteriser never reads the
+                 ///< target); the same as Over for a surface whose alpha is 1
 };
 
 /// View and projection matrices (OpenGL conventions).
@@ -127,6 +137,7 @@ struct Lighting {
 enum class Antialiasing : uint32_t {
   Supersample = 1,  ///< render n times larger, box-filter down on the CPU
   Multisample = 2,  ///< GL multisample renderbuffer, resolved by glBlitFramebuffer
+  Silhouette = 3,   ///< colour once per pixel; n x n-sample coverage of the silhouette only
 };
 
 enum class Precision : uint32_t {
