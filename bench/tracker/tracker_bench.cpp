@@ -123,6 +123,7 @@ void BM_TrackPaperConfig(benchmark::State& state) {
   cfg.refine_eyes_every_frame = false;
   cfg.pose = faceover::tracker::PoseMethod::Paper;
   cfg.mouth_open = faceover::tracker::MouthOpen::Fixed;
+  cfg.eye_opening_offset_per_es = 0;
   FaceTracker tracker(cfg);
   for (const auto& f : frames) tracker.track(f, 0);
   std::size_t i = 0;

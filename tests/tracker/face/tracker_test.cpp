@@ -245,6 +245,42 @@ TEST(FaceTrackerInput, LosingTheFaceAfterTrackingIsLostNotACrash) {
   EXPECT_NEAR(back.left_eye_px.x, face.left_eye().x, 1.5);
 }
 
+// The reported eye centre is the tracked iris moved eye_opening_offset_per_es down,
+// perpendicular to the eye line (issue 12: the reference's eye centre, the eye opening's,
+// lies below the iris). Everything measured from the eyes keeps the iris: the bridge of
+// the nose stays the irises' midpoint.
+TEST(EyeOpeningOffset, ReportedCentresAreTheIrisMovedDownPerpendicularToTheEyeLine) {
+  for (const double roll_deg : {0.0, 8.0}) {
+    SCOPED_TRACE(roll_deg);
+    testing::DrawnFace face;
+    face.roll_deg = roll_deg;
+    const cv::Mat img = face.draw();
+    ActorProfile p;
+    p.templates = cut_eye_templates(img, face.left_eye(), face.right_eye(), 40.0);
+    TrackerConfig iris;
+    iris.eye_opening_offset_per_es = 0;
+    const Observation a = FaceTracker(iris, p).track(img, 0);
+    TrackerConfig opening;  // the default
+    ASSERT_GT(opening.eye_opening_offset_per_es, 0);
+    opening.eye_opening_offset_per_es = 0.1;  // large enough to tell from the matching's ±0.5 px
+    const Observation b = FaceTracker(opening, p).track(img, 0);
+    ASSERT_TRUE(a.found);
+    ASSERT_TRUE(b.found);
+    EXPECT_NEAR(a.left_eye_px.x, face.left_eye().x, 1.5);
+    EXPECT_NEAR(a.left_eye_px.y, face.left_eye().y, 1.5);
+    const double es = cv::norm(a.left_eye_px - a.right_eye_px);
+    const double th = roll_deg * M_PI / 180.0;  // counter-clockwise on screen: "down" leans to the image right
+    const cv::Point2d down(std::sin(th), std::cos(th));
+    for (const auto& [moved, tracked] : {std::pair{b.left_eye_px, a.left_eye_px}, std::pair{b.right_eye_px, a.right_eye_px}}) {
+      EXPECT_NEAR(moved.x, tracked.x + 0.1 * es * down.x, 0.05);
+      EXPECT_NEAR(moved.y, tracked.y + 0.1 * es * down.y, 0.05);
+    }
+    EXPECT_NEAR(b.bridge_of_nose_px.x, 0.5 * (a.left_eye_px.x + a.right_eye_px.x), 1e-9);
+    EXPECT_NEAR(b.bridge_of_nose_px.y, 0.5 * (a.left_eye_px.y + a.right_eye_px.y), 1e-9);
+    EXPECT_DOUBLE_EQ(b.roll_rad, a.roll_rad);
+  }
+}
+
 TEST(FaceTrackerInput, InvalidProfileIsAnError) {
   EXPECT_THROW(FaceTracker({}, ActorProfile{}), faceover::Error);
   TrackerConfig bad;

@@ -394,13 +394,16 @@ Observation FaceTracker::track(const cv::Mat& bgr, uint64_t timestamp_ns) {
       last_left_ = obs.left_eye_px;
       last_right_ = obs.right_eye_px;
       lost_frames_ = 0;
+      measure(bgr, obs);
+      // Only the reported centres move: every stage above (skin sample, head-side row,
+      // regions, pose) keeps working from the iris it was built and measured on — moving
+      // them too changed the head-side scan and lost yaw on the validation clips.
       if (config_.eye_opening_offset_per_es != 0) {
         const cv::Point2d d = obs.left_eye_px - obs.right_eye_px;
         const cv::Point2d down(-d.y, d.x);  // perpendicular to the eye line, image down at roll 0
         obs.left_eye_px += down * config_.eye_opening_offset_per_es;
         obs.right_eye_px += down * config_.eye_opening_offset_per_es;
       }
-      measure(bgr, obs);
     } else {
       obs.status = TrackStatus::Lost;
       obs.confidence = 0;

@@ -139,10 +139,14 @@ struct TrackerConfig {
   /// PointsPitch won pitch on the validation clips (docs/tracker.md); its gain is 1.4–2.3×
   /// the reference's, so the avatar's pitch is exaggerated.
   PoseMethod pose = PoseMethod::PointsPitch;
-  /// Reported eye centre = the tracked iris centre moved this many ES down (perpendicular
-  /// to the eye line): the eye opening's centre lies below the iris's, whose top the upper
-  /// lid covers. Matching and refinement keep working on the iris itself.
-  double eye_opening_offset_per_es = 0.0;
+  /// Reported eye centre (Observation::left_eye_px/right_eye_px) = the tracked iris centre
+  /// moved this many ES down, perpendicular to the eye line: the eye opening's centre (what
+  /// a landmark tracker calls the eye centre) lies below the iris's, whose top the upper lid
+  /// covers. 0.02 was read off the tune clip cap12 (iris 0.030 ES above the reference's
+  /// centre there) and kept because it won on the validation clips (docs/tracker.md).
+  /// Matching, refinement and every later stage (bridge, regions, pose) keep working on
+  /// the iris; only the reported centres move, after them. 0 = the paper's (the iris).
+  double eye_opening_offset_per_es = 0.02;
   /// The nose point of PoseMethod::Points: a template cut on the neutral frame this far
   /// below the bridge (perpendicular to the eye line), matched each frame within ±0.2 ×
   /// ±0.15 ES of where it was; below `nose_min_quality` the last pose is held.
