@@ -15,6 +15,7 @@ set(_fuzz_targets
   "track_csv|TrackCsv|faceover::anim"
   "profile|ActorProfile|faceover::tracker"
   "package|AvatarPackage|faceover::model"
+  "mesh|AvatarMesh|faceover::model"
   "param|ParamValue|faceover_plugin_core")
 foreach(entry ${_fuzz_targets})
   string(REPLACE "|" ";" parts "${entry}")

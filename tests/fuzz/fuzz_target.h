@@ -8,6 +8,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "faceover/support/error.h"
@@ -18,12 +20,15 @@ namespace faceover::fuzz {
 
 inline std::string text(const uint8_t* data, size_t size) { return std::string(reinterpret_cast<const char*>(data), size); }
 
-/// Runs `f`; faceover::Error is the expected answer to bad input and is swallowed.
+/// Runs `f`; faceover::Error is the expected answer to bad input and is swallowed
+/// (printed to stderr when FACEOVER_FUZZ_VERBOSE is set: how far a seed gets).
 template <class F>
 int expect_only_faceover_errors(F&& f) {
+  static const bool verbose = std::getenv("FACEOVER_FUZZ_VERBOSE") != nullptr;
   try {
     f();
-  } catch (const faceover::Error&) {
+  } catch (const faceover::Error& e) {
+    if (verbose) std::fprintf(stderr, "faceover::Error: %s\n", e.what());
   }
   return 0;
 }

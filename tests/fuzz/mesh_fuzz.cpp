@@ -1,0 +1,41 @@
+// Avatar meshes: the input replaces head.glb of a small valid package, whose manifest
+// lists one part ("skin", 3 vertices, 1 triangle: the seed, tests/fuzz/corpus/mesh/,
+// written by tests/fuzz/mesh_seed.py) and a 2x2 texture, so each run goes through
+// assimp's glTF 2.0 reader and load_package's walk over the meshes, counts, normals,
+// texture coordinates and faces, and, for a mesh that matches, on to the texture and
+// the FDP map. (The package target fuzzes the manifest; this one the mesh bytes.)
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "faceover/model/head.h"
+#include "faceover/model/package.h"
+#include "faceover/model/texture.h"
+#include "fuzz_target.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  static const std::filesystem::path dir = [] {
+    auto d = std::filesystem::temp_directory_path() / ("faceover_fuzz_mesh_" + std::to_string(::getpid()));
+    faceover::model::write_package(d, faceover::model::generate_generic_head(), {});
+    faceover::model::write_exr(d / "tiny.exr", faceover::ImageRGBA(2, 2, 0.5f, 0.4f, 0.3f, 1.0f), "lin_rec709");
+    nlohmann::json m;
+    {
+      std::ifstream in(d / "manifest.json");
+      in >> m;
+    }
+    m["mesh"]["parts"] = nlohmann::json::array({{{"name", "skin"}, {"vertices", 3}, {"triangles", 1}}});
+    m["texture"]["file"] = "tiny.exr";
+    m["skin_regions"] = nullptr;
+    m["puppetry"] = nullptr;
+    std::ofstream(d / "manifest.json", std::ios::trunc) << m.dump(2) << "\n";
+    return d;
+  }();
+  {
+    std::ofstream out(dir / "head.glb", std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  }
+  return faceover::fuzz::expect_only_faceover_errors([&] { (void)faceover::model::load_package(dir); });
+}
