@@ -47,7 +47,8 @@ const char* kUsage =
     "  faceover-avatar default --out DIR\n"
     "  faceover-avatar photograph DIR --out PHOTO_DIR\n"
     "  faceover-avatar animate DIR --fap FILE.fap [--timecode-sidecar FILE] --out DIR [--size WxH]\n"
-    "                  [--weights smooth|barycentric] [--png] [--ocio-config FILE]\n";
+    "                  [--weights smooth|barycentric] [--png] [--ocio-config FILE]\n"
+    "                  [--close-up FDP [--close-up-mm MM]]   (aim at one FDP, e.g. 3.5 = left eye)\n";
 
 struct Args {
   std::vector<std::string> positional;
@@ -178,7 +179,8 @@ int cmd_photograph(int argc, char** argv) {
 }  // namespace
 
 int cmd_animate(int argc, char** argv) {
-  const Args a = parse(argc, argv, {"--fap", "--timecode-sidecar", "--out", "--size", "--weights", "--ocio-config"}, {"--png"});
+  const Args a = parse(argc, argv, {"--fap", "--timecode-sidecar", "--out", "--size", "--weights", "--ocio-config", "--close-up", "--close-up-mm"},
+                       {"--png"});
   if (a.positional.size() != 1) throw Usage("animate takes one package folder");
   faceover::puppet::PlayerOptions o;
   if (auto size = opt(a, "--size")) {
@@ -197,6 +199,11 @@ int cmd_animate(int argc, char** argv) {
   if (auto s = opt(a, "--timecode-sidecar")) o.timecode_sidecar = *s;
   if (auto c = opt(a, "--ocio-config")) o.ocio_config = *c;
   o.write_png = a.flags.count("--png") > 0;
+  if (auto c = opt(a, "--close-up")) o.close_up_fdp = *c;
+  if (opt(a, "--close-up-mm")) {
+    if (!o.close_up_fdp) throw Usage("--close-up-mm needs --close-up FDP");
+    o.close_up_height_m = static_cast<float>(to_int(a, "--close-up-mm", 40, 2, 500)) / 1000.0f;
+  }
   const std::filesystem::path fap = need(a, "--fap"), out = need(a, "--out");
   const auto pkg = faceover::model::load_package(a.positional.front());
   const auto frames = faceover::puppet::play_fap(pkg, fap, out, o);

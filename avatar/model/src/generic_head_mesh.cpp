@@ -194,6 +194,10 @@ SkinBuild build_skin(int cols) {
         const float zb = eye_z + std::sqrt(std::max(kEyeR * kEyeR - rr * rr, 0.0f)) + 0.0012f;
         const float w = smoothstep(1.0f, 1.9f, rho);
         p.z = w * p.z + (1 - w) * std::max(zb, p.z - 0.012f);
+        // Where the blend leaves the skin behind the eyeball's front (under the lower
+        // lid, where the cheek's own surface is inside the ball) the ball showed
+        // through as specks: the skin stays over the ball, with the same clearance.
+        if (rr < kEyeR) p.z = std::max(p.z, zb);
       }
       skin.grid[r][j] = static_cast<uint32_t>(mesh.positions.size());
       mesh.positions.push_back(p);

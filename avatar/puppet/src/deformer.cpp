@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <tuple>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -15,6 +17,9 @@ using model::Part;
 
 constexpr float kLidClearance_m = 0.0005f;  // a closing lid stays this far outside the eyeball
 constexpr float kNearEye_m = 0.006f;        // skin within R + this of an eyeball is checked
+constexpr float kLidTaper_m = 0.010f;       // a lid's closure fades out this far from its rim
+constexpr float kLidOverlap_m = 0.0004f;    // how far a shut upper lid tucks past the lower
+constexpr float kShutLidClearance_m = 0.0010f;  // a shut lid's least distance outside the ball
 
 float smoothstep(float e0, float e1, float x) {
   const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
@@ -72,8 +77,17 @@ Deformer::Deformer(const model::Head& neutral, PuppetryWeights weights)
     eye_radius_[eye] = radius / static_cast<float>(ball.size());
     for (size_t v = 0; v < skin.positions.size(); ++v) {
       const float d = glm::distance(skin.positions[v], eye_centre_[eye]);
-      if (d < eye_radius_[eye] + kNearEye_m && skin.positions[v].z > eye_centre_[eye].z)
-        near_eye_.push_back({static_cast<uint32_t>(v), eye, std::min(d, eye_radius_[eye] + kLidClearance_m)});
+      if (d < eye_radius_[eye] + kNearEye_m && skin.positions[v].z > eye_centre_[eye].z) {
+        // A lid keeps its own neutral clearance, and as it shuts it is lifted to at
+        // least kShutLidClearance_m: a shut lid's triangles are chords of several mm
+        // over the ball (a 4 mm chord sags 0.16 mm), and the lid's inner wall sits
+        // closer to the ball than its rim.
+        const bool lid = neutral_.skin_regions[v] == model::SkinRegion::UpperEyelid ||
+                         neutral_.skin_regions[v] == model::SkinRegion::LowerEyelid;
+        const float min_distance = lid ? d : std::min(d, eye_radius_[eye] + kLidClearance_m);
+        near_eye_.push_back({static_cast<uint32_t>(v), eye, min_distance,
+                             lid ? std::max(d, eye_radius_[eye] + kShutLidClearance_m) : min_distance});
+      }
     }
   }
   const auto& cavity = neutral_.part(Part::MouthCavity).mesh.positions;
@@ -85,6 +99,92 @@ Deformer::Deformer(const model::Head& neutral, PuppetryWeights weights)
   cavity_mid_y_ = 0.5f * (lo + hi);
   cavity_half_height_ = 0.5f * (hi - lo);
   weld_groups_ = model::texture_seam_groups(skin);
+  build_lids();
+}
+
+// The rims are the lid-labelled skin vertices on the eye openings' border edges (edges
+// of one triangle only), closed at both ends by the eye-corner FDPs' vertices (where
+// the gap is zero). Every skin vertex over an eyeball within kLidTaper_m of a rim (the
+// lid and the skin beyond it, but not the other lid) follows that rim's closure,
+// tapering from 1 on the rim to 0: spread over several rows, the stretch of a closing
+// lid never makes a chord long enough to cut the ball.
+void Deformer::build_lids() {
+  const auto& skin = neutral_.part(Part::Skin).mesh;
+  const auto& regions = neutral_.skin_regions;
+  std::map<std::pair<uint32_t, uint32_t>, int> edge_use;
+  for (size_t t = 0; t + 2 < skin.indices.size(); t += 3)
+    for (int k = 0; k < 3; ++k) {
+      uint32_t a = skin.indices[t + static_cast<size_t>(k)], b = skin.indices[t + static_cast<size_t>((k + 1) % 3)];
+      if (a > b) std::swap(a, b);
+      ++edge_use[{a, b}];
+    }
+  std::vector<uint8_t> on_border(skin.positions.size(), 0);
+  for (const auto& [edge, n] : edge_use)
+    if (n == 1) on_border[edge.first] = on_border[edge.second] = 1;
+  auto eye_of = [&](glm::vec3 p) { return std::abs(p.x - eye_centre_[0].x) < std::abs(p.x - eye_centre_[1].x) ? 0 : 1; };
+  auto skin_vertex_of = [&](const char* id) -> int {
+    const auto& loc = require_fdp(neutral_, id);
+    return loc.part == Part::Skin ? loc.vertex : -1;
+  };
+  for (int eye = 0; eye < 2; ++eye) {
+    const char* top = eye == 0 ? "3.1" : "3.2";
+    const char* bottom = eye == 0 ? "3.3" : "3.4";
+    const int corner_a = skin_vertex_of(eye == 0 ? "3.7" : "3.8"), corner_b = skin_vertex_of(eye == 0 ? "3.11" : "3.12");
+    EyeLids& el = lids_[eye];
+    el.centre_gap_m = require_fdp(neutral_, top).position.y - require_fdp(neutral_, bottom).position.y;
+    el.upper.centre_fdp = mpeg4::FdpId::parse(top).dense_index();
+    el.lower.centre_fdp = mpeg4::FdpId::parse(bottom).dense_index();
+    el.upper.sign = -1;
+    el.lower.sign = +1;
+    std::vector<uint32_t> rim[2];  // 0 upper, 1 lower; sorted by x, corners at the ends
+    for (size_t v = 0; v < skin.positions.size(); ++v) {
+      const glm::vec3 p = skin.positions[v];
+      if (!on_border[v] || eye_of(p) != eye || p.z <= eye_centre_[eye].z ||
+          glm::distance(p, eye_centre_[eye]) > eye_radius_[eye] + kNearEye_m)
+        continue;
+      if (regions[v] == model::SkinRegion::UpperEyelid) rim[0].push_back(static_cast<uint32_t>(v));
+      if (regions[v] == model::SkinRegion::LowerEyelid) rim[1].push_back(static_cast<uint32_t>(v));
+    }
+    if (el.centre_gap_m <= 0 || corner_a < 0 || corner_b < 0 || rim[0].empty() || rim[1].empty()) continue;  // no lids to close
+    auto by_x = [&](uint32_t a, uint32_t b) { return skin.positions[a].x < skin.positions[b].x; };
+    for (auto& r : rim) {
+      r.push_back(static_cast<uint32_t>(corner_a));
+      r.push_back(static_cast<uint32_t>(corner_b));
+      std::sort(r.begin(), r.end(), by_x);
+    }
+    const float x_lo = skin.positions[rim[0].front()].x, x_hi = skin.positions[rim[0].back()].x;
+    el.corner_lo = rim[0].front();
+    el.corner_hi = rim[0].back();
+    // The rim of lid `which` at x: the two vertices either side and the lerp.
+    auto locate = [&](int which, float x) {
+      const auto& r = rim[which];
+      size_t i = 0;
+      while (i + 2 < r.size() && skin.positions[r[i + 1]].x < x) ++i;
+      const float x0 = skin.positions[r[i]].x, x1 = skin.positions[r[i + 1]].x;
+      const float t = x1 > x0 ? std::clamp((x - x0) / (x1 - x0), 0.0f, 1.0f) : 0.0f;
+      return std::tuple{r[i], r[i + 1], t};
+    };
+    auto rim_y = [&](int which, float x) {
+      const auto [a, b, t] = locate(which, x);
+      return glm::mix(skin.positions[a].y, skin.positions[b].y, t);
+    };
+    el.centre_t = std::clamp((require_fdp(neutral_, top).position.x - x_lo) / (x_hi - x_lo), 0.0f, 1.0f);
+    for (int which = 0; which < 2; ++which) {
+      Lid& lid = which == 0 ? el.upper : el.lower;
+      const auto other = which == 0 ? model::SkinRegion::LowerEyelid : model::SkinRegion::UpperEyelid;
+      for (size_t v = 0; v < skin.positions.size(); ++v) {
+        const glm::vec3 p = skin.positions[v];
+        if (regions[v] == other || regions[v] == model::SkinRegion::UpperLip || regions[v] == model::SkinRegion::LowerLip) continue;
+        if (eye_of(p) != eye || p.z <= eye_centre_[eye].z || p.x <= x_lo || p.x >= x_hi) continue;
+        const float h = (which == 0 ? 1.0f : -1.0f) * (p.y - rim_y(which, p.x));
+        if (h < -1e-5f || h >= kLidTaper_m) continue;
+        const auto [a, b, t] = locate(which, p.x);
+        const float gap = std::max(0.0f, rim_y(0, p.x) - rim_y(1, p.x));
+        lid.vertices.push_back({static_cast<uint32_t>(v), a, b, t, gap, 1.0f - smoothstep(0.0f, kLidTaper_m, std::max(h, 0.0f)),
+                                (p.x - x_lo) / (x_hi - x_lo)});
+      }
+    }
+  }
 }
 
 const model::Head& Deformer::deform(const FacePose& pose) {
@@ -99,12 +199,51 @@ const model::Head& Deformer::deform(const FacePose& pose) {
     for (uint32_t k = weights_.offsets[v]; k < weights_.offsets[v + 1]; ++k) d += weights_.weight[k] * control_d[weights_.control[k]];
     skin.positions[v] = skin0[v] + d;
   }
-  // 2. Lids slide over the eyeballs, never through them.
+  // 2. Lids close by the local gap (see the header), then slide over the eyeballs,
+  // never through them.
+  float shut[2] = {0.0f, 0.0f};  // per eye, how far its lids are closed (0..1)
+  for (int eye = 0; eye < 2; ++eye) {
+    const EyeLids& el = lids_[eye];
+    if (el.upper.vertices.empty() || el.lower.vertices.empty()) continue;
+    // The corners' own motion (a smile, a squint) is the base the lids close from.
+    const float base_lo = skin.positions[el.corner_lo].y - skin0[el.corner_lo].y;
+    const float base_hi = skin.positions[el.corner_hi].y - skin0[el.corner_hi].y;
+    const float base_centre = glm::mix(base_lo, base_hi, el.centre_t);
+    float f[2];
+    for (int which = 0; which < 2; ++which) {
+      const Lid& lid = which == 0 ? el.upper : el.lower;
+      const float dy = pose.fdp_displacement_m[static_cast<size_t>(lid.centre_fdp)].y - base_centre;
+      f[which] = std::clamp(lid.sign * dy / el.centre_gap_m, -1.0f, 1.0f);
+    }
+    if (f[0] + f[1] > 1.0f) {  // the rims meet, never cross
+      const float scale = 1.0f / (f[0] + f[1]);
+      f[0] *= scale;
+      f[1] *= scale;
+    }
+    // Shut, the upper rim tucks kLidOverlap_m past the lower one: the two rims are
+    // sampled at different x, so meeting exactly would leave hairline cracks.
+    const float tuck = kLidOverlap_m * smoothstep(0.9f, 1.0f, f[0] + f[1]);
+    shut[eye] = std::clamp(f[0] + f[1], 0.0f, 1.0f);
+    for (int which = 0; which < 2; ++which) {
+      const Lid& lid = which == 0 ? el.upper : el.lower;
+      // All corrections from the rim as the weights left it, then applied.
+      lid_rim_dy_.resize(lid.vertices.size());
+      for (size_t i = 0; i < lid.vertices.size(); ++i) {
+        const LidVertex& lv = lid.vertices[i];
+        const float rim_dy = glm::mix(skin.positions[lv.rim_a].y - skin0[lv.rim_a].y, skin.positions[lv.rim_b].y - skin0[lv.rim_b].y, lv.rim_t);
+        const float target = glm::mix(base_lo, base_hi, lv.across) + lid.sign * f[which] * lv.gap_m +
+                             (which == 0 ? -tuck * std::min(1.0f, lv.gap_m / kLidOverlap_m) : 0.0f);
+        lid_rim_dy_[i] = lv.follow * (target - rim_dy);
+      }
+      for (size_t i = 0; i < lid.vertices.size(); ++i) skin.positions[lid.vertices[i].vertex].y += lid_rim_dy_[i];
+    }
+  }
   for (const NearEye& n : near_eye_) {
     glm::vec3& p = skin.positions[n.vertex];
     const glm::vec3 out = p - eye_centre_[n.eye];
     const float d = glm::length(out);
-    if (d < n.min_distance && d > 1e-9f) p = eye_centre_[n.eye] + out * (n.min_distance / d);
+    const float least = glm::mix(n.min_distance, n.shut_distance, shut[n.eye]);
+    if (d < least && d > 1e-9f) p = eye_centre_[n.eye] + out * (least / d);
   }
   // 3. The jaw: rotation about the hinge taking the chin along its displacement.
   const glm::vec3 chin_d = pose.fdp_displacement_m[static_cast<size_t>(mpeg4::FdpId::parse("2.1").dense_index())];

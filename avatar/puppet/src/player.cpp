@@ -93,8 +93,15 @@ std::vector<PlayedFrame> play_fap(const model::AvatarPackage& package, const std
                             render::TargetOptions{options.supersample, render::Antialiasing::Multisample,
                                                   render::Precision::Float32});
   model::AvatarView view(renderer, deformer.posed());
-  const float height = (head.y_max - head.y_min) * 1.15f;
-  const glm::vec3 target(0.0f, 0.5f * (head.y_min + head.y_max), 0.0f);
+  float height = (head.y_max - head.y_min) * 1.15f;
+  glm::vec3 target(0.0f, 0.5f * (head.y_min + head.y_max), 0.0f);
+  if (options.close_up_fdp) {
+    const auto it = head.fdps.find(*options.close_up_fdp);
+    if (it == head.fdps.end()) throw Error("close-up: the avatar has no FDP " + *options.close_up_fdp);
+    if (!(options.close_up_height_m > 0.0f)) throw Error("close-up: the height must be positive");
+    target = it->second.position;
+    height = options.close_up_height_m;
+  }
   const auto camera = render::Camera::perspective(target + glm::vec3(0, 0, 1), target, {0, 1, 0}, 2 * std::atan(height / 2),
                                                   static_cast<float>(options.width_px) / static_cast<float>(options.height_px),
                                                   0.1f, 5.0f);

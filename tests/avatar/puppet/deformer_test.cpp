@@ -6,6 +6,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
+#include "faceover/render/renderer.h"
 #include "faceover/support/error.h"
 #include "puppet_fixtures.h"
 
@@ -31,6 +32,60 @@ class DeformerTest : public ::testing::TestWithParam<WeightMethod> {
  protected:
   Deformer make() const { return Deformer(testing::generic_head(), testing::weights(GetParam())); }
 };
+
+FacePose lids(const mpeg4::Fapu& fapu, double top, double bottom) {
+  anim::FapFileFrame f;
+  for (int n : {19, 20, 21, 22}) f.mask.set(static_cast<size_t>(n - 1));
+  f.value[19 - 1] = f.value[20 - 1] = top;     // close_t_l/r_eyelid: 3.1/3.2 down, IRISD
+  f.value[21 - 1] = f.value[22 - 1] = bottom;  // close_b_l/r_eyelid: 3.3/3.4 up
+  return pose_from_faps(f, fapu);
+}
+
+// Pixels of eyeball seen from the front in a close, unlit, non-antialiased render of
+// one eye (0.1 mm per pixel): the skin drawn white, both eyeballs red, nothing else.
+int visible_eyeball_pixels(render::Renderer& r, const model::Head& posed, const char* eye_fdp) {
+  const glm::vec3 c = testing::generic_head().fdps.at(eye_fdp).position;
+  std::vector<render::Mesh> meshes;
+  for (Part part : {Part::Skin, Part::LeftEye, Part::RightEye}) {
+    render::Mesh m = posed.part(part).mesh;
+    m.uvs.clear();
+    m.colours.assign(m.positions.size(), part == Part::Skin ? glm::vec4(1) : glm::vec4(1, 0, 0, 1));
+    meshes.push_back(std::move(m));
+  }
+  std::vector<render::DrawItem> items;
+  for (const auto& m : meshes) {
+    render::DrawItem it;
+    it.mesh = &m;
+    it.shading = render::Shading::Unlit;
+    items.push_back(it);
+  }
+  const auto cam = render::Camera::orthographic(c + glm::vec3(0, 0, 0.5f), c, {0, 1, 0}, 0.040f, 0.020f, 0.1f, 1.0f);
+  const ImageRGBA img = r.render(items, cam);
+  int red = 0;
+  for (int y = 0; y < img.height_px; ++y)
+    for (int x = 0; x < img.width_px; ++x) {
+      const float* p = img.at(x, y);
+      if (p[3] > 0.5f && p[0] > 0.5f && p[1] < 0.5f) ++red;
+    }
+  return red;
+}
+
+TEST_P(DeformerTest, AFullBlinkShutsTheLidsAcrossTheWholeEye) {
+  Deformer d = make();
+  render::Renderer r(400, 200);
+  const int open = visible_eyeball_pixels(r, d.deform(FacePose{}), "3.5");
+  ASSERT_GT(open, 2000) << "the open eye shows its eyeball";
+  // Half closed: less eyeball, but still some.
+  const int half = visible_eyeball_pixels(r, d.deform(lids(d.fapu(), 512, 0)), "3.5");
+  EXPECT_LT(half, 0.75 * open);
+  EXPECT_GT(half, 0.2 * open);
+  // IRISD is the neutral lid gap at the centre, so 1024 units of the top lid, or the
+  // top and the bottom lid together, shut the eye: no eyeball anywhere along it.
+  for (const auto& [top, bottom] : {std::pair{1024.0, 0.0}, std::pair{700.0, 324.0}, std::pair{1300.0, 200.0}})
+    for (const char* eye : {"3.5", "3.6"})
+      EXPECT_EQ(visible_eyeball_pixels(r, d.deform(lids(d.fapu(), top, bottom)), eye), 0)
+          << "eye " << eye << " with close_t " << top << ", close_b " << bottom;
+}
 
 TEST_P(DeformerTest, NeutralPoseGivesTheNeutralHead) {
   Deformer d = make();

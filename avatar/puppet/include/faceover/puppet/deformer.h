@@ -9,6 +9,13 @@
 //
 // What deform() does, in head space (metres, MPEG-4 axes), then the head rotation:
 //   - skin: p = p0 + sum_j w_j d_j over the vertex's controls (weights.h);
+//   - eyelids close by the local lid gap (FAPs 19–22): the lids' rims follow the
+//     closure of their centre FDP (3.1–3.4) as a fraction f of the neutral centre gap,
+//     and a rim vertex at x moves f times the gap between the upper and lower rim at
+//     that x, so a lid shuts across the whole eye at f = 1 instead of only near its
+//     FDP (from the corners' own motion); the skin above (below) the rim takes the same
+//     correction, tapering to none 10 mm from it; f_top + f_bottom is capped at 1, so
+//     the rims meet and never cross;
 //   - eyelids never pass through the eyeballs: a skin vertex near an eyeball is kept
 //     at least min(its neutral distance, R + 0.5 mm) from the ball's centre, so a closing
 //     lid slides over the ball;
@@ -61,10 +68,33 @@ class Deformer {
   [[nodiscard]] float head_follow(size_t skin_vertex) const { return head_follow_[skin_vertex]; }
 
  private:
+  /// One lid vertex's closure: where the rim is at its x and how much it follows it.
+  struct LidVertex {
+    uint32_t vertex;
+    uint32_t rim_a, rim_b;  // the rim vertices either side of its x (skin indices)
+    float rim_t;            // lerp between them
+    float gap_m;            // the neutral gap between the upper and lower rim at its x
+    float follow;           // 1 on the rim, tapering to 0 kLidTaper_m from it
+    float across;           // 0 at the eye's corner of lower x, 1 at the other
+  };
+  struct Lid {
+    int centre_fdp = -1;    // dense index of 3.1/3.2 (upper) or 3.3/3.4 (lower)
+    float sign = -1;        // -1: the upper lid closes downwards, +1 the lower upwards
+    std::vector<LidVertex> vertices;
+  };
+  struct EyeLids {
+    Lid upper, lower;
+    float centre_gap_m = 0;  // neutral y(3.1) - y(3.3) (IRISD)
+    uint32_t corner_lo = 0, corner_hi = 0;  // the corners' skin vertices, by x
+    float centre_t = 0.5f;   // where the centre FDPs are between them
+  };
+  void build_lids();
+
   struct NearEye {
     uint32_t vertex;
     int eye;             // 0 left, 1 right
-    float min_distance;  // metres from the eyeball centre
+    float min_distance;  // metres from the eyeball centre, eye open
+    float shut_distance; // the same with the eye shut (lids only; blended by closure)
   };
   model::Head neutral_;
   model::Head posed_;
@@ -73,6 +103,8 @@ class Deformer {
   std::vector<int> control_fdp_;       // per control: FDP dense index, -1 for an anchor
   std::vector<float> head_follow_;     // per skin vertex
   std::vector<NearEye> near_eye_;
+  EyeLids lids_[2];
+  std::vector<float> lid_rim_dy_;  // scratch of deform()
   std::vector<std::vector<uint32_t>> weld_groups_;  // skin vertices sharing a normal
   glm::vec3 eye_centre_[2]{};
   float eye_radius_[2]{};

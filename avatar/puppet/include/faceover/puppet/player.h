@@ -12,7 +12,9 @@
 // transform, for looking at.
 //
 // Camera: a perspective camera 1 m in front of the head (+z), framing the skin's
-// height x 1.15 vertically, at the head's centre.
+// height x 1.15 vertically, at the head's centre; or, for looking at the lips or lids,
+// a close-up: the same camera aimed at one FDP (its neutral position) framing
+// close_up_height_m vertically.
 //
 // Threading: one call at a time (it owns a Renderer). Errors: faceover::Error naming the
 // file (and line) at fault; frames already written stay.
@@ -43,6 +45,10 @@ struct PlayerOptions {
   std::string working_space;            ///< "" = the config's scene_linear
   std::optional<std::filesystem::path> timecode_sidecar;  ///< "" = <fap>.timecode.csv if present
   bool write_png = false;
+  /// When set, the camera frames this FDP's neutral position (e.g. "3.5", the left
+  /// eyeball's centre, or "2.1") close_up_height_m high instead of the whole head.
+  std::optional<std::string> close_up_fdp;
+  float close_up_height_m = 0.04f;
 };
 
 struct PlayedFrame {
