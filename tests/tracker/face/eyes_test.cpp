@@ -196,6 +196,40 @@ TEST(EyeCentreLocation, SmallEyeAtTheWorkingScaleAndOddInput) {
   EXPECT_EQ(locate_eye_centre(cv::Mat(), {120, 100}, es), cv::Point2d(120, 100));
 }
 
+TEST(EyeCentreLocation, SubpixelRefinementFindsAPupilBetweenGridPoints) {
+  // The eye drawn 8x larger and area-averaged down puts the pupil at a known sub-pixel
+  // point; the candidate grid (ES = 60 working px for ES = 40 here: 0.67 px steps) cannot
+  // land on most of them, the parabola through the neighbours' scores can.
+  const double es = 40, up = 8;
+  double grid_error = 0, subpixel_error = 0;
+  int n = 0;
+  for (const double fx : {0.0, 1.0, 2.0, 3.0, 4.0, 5.0})
+    for (const double fy : {0.0, 2.0, 3.0, 5.0}) {
+      const cv::Point2d big_pupil(120 * up + fx, 100 * up + fy);
+      cv::Mat img, canvas(int(200 * up), int(240 * up), CV_8UC3, cv::Scalar(120, 150, 205));
+      auto P = [](cv::Point2d p) { return cv::Point(int(std::lround(p.x)), int(std::lround(p.y))); };
+      const double e = es * up;
+      cv::ellipse(canvas, P({120 * up, 100 * up}), cv::Size(int(0.22 * e), int(0.09 * e)), 0, 0, 360, {230, 230, 230}, cv::FILLED);
+      cv::circle(canvas, P(big_pupil), int(0.085 * e), {70, 60, 50}, cv::FILLED);
+      cv::circle(canvas, P(big_pupil), int(0.035 * e), {15, 15, 15}, cv::FILLED);
+      cv::resize(canvas, img, cv::Size(), 1 / up, 1 / up, cv::INTER_AREA);
+      const cv::Point2d pupil((big_pupil.x + 0.5) / up - 0.5, (big_pupil.y + 0.5) / up - 0.5);
+      EyeCentreSearch s;
+      const cv::Point2d grid = locate_eye_centre(img, pupil + cv::Point2d(1, -1), es, s);
+      s.subpixel = true;
+      const cv::Point2d sub = locate_eye_centre(img, pupil + cv::Point2d(1, -1), es, s);
+      grid_error += cv::norm(grid - pupil);
+      subpixel_error += cv::norm(sub - pupil);
+      EXPECT_LT(cv::norm(sub - pupil), 0.5) << pupil;
+      ++n;
+    }
+  grid_error /= n;
+  subpixel_error /= n;
+  EXPECT_LT(subpixel_error, 0.7 * grid_error) << "grid " << grid_error << " px, sub-pixel " << subpixel_error << " px";
+  RecordProperty("grid_error_px", std::to_string(grid_error));
+  RecordProperty("subpixel_error_px", std::to_string(subpixel_error));
+}
+
 TEST(CascadeEyeDetector, MissingCascadesThrowAnErrorNamingTheFile) {
   try {
     CascadeEyeDetector d("/nonexistent/cascades");

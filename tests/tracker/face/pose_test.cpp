@@ -212,6 +212,28 @@ TEST(PointPose, RotationAndTranslationTogetherAndInvalidInput) {
   EXPECT_FALSE(none.set_neutral({{10, 10}, {10, 10}, {10, 30}, {640, 480}}));  // coincident eyes
 }
 
+TEST(PointPose, OneWildFrameDoesNotLockTheFollowingFramesIntoAMirroredHead) {
+  // Three points have up to four exact poses. A frame whose nose point was matched far off
+  // (here: above the eye line) must not carry its rotation into the next frames' solve:
+  // each later frame gives the pose a fresh solve gives.
+  const RenderedHead h;
+  const cv::Vec3d at(0, 0, 600);
+  const auto n = h.project(0, 0, at);
+  for (const double wild_dy : {-60.0, -120.0, 80.0}) {
+    SCOPED_TRACE(wild_dy);
+    PointPose pose = neutral_pose(h, n);
+    const auto w = h.project(5, 5, at);
+    pose.estimate(w.right_eye, w.left_eye, w.nose + cv::Point2d(0, wild_dy));
+    for (const auto& [yaw, pitch] : {std::pair{4.0, 6.0}, {-3.0, -5.0}, {0.0, 12.0}}) {
+      const auto q = h.project(yaw, pitch, at);
+      const auto r = pose.estimate(q.right_eye, q.left_eye, q.nose);
+      ASSERT_TRUE(r);
+      EXPECT_NEAR(r->yaw_rad * 180 / M_PI, yaw, 0.3);
+      EXPECT_NEAR(r->pitch_rad * 180 / M_PI, pitch, 0.3);
+    }
+  }
+}
+
 TEST(PointPose, AnglesOfRotationHaveTheMpeg4Signs) {
   const double t = 0.2, c = std::cos(t), s = std::sin(t);
   EXPECT_NEAR(angles_of_rotation(cv::Matx33d(1, 0, 0, 0, c, -s, 0, s, c)).pitch_rad, t, 1e-12);  // nose down

@@ -281,6 +281,22 @@ TEST(EyeOpeningOffset, ReportedCentresAreTheIrisMovedDownPerpendicularToTheEyeLi
   }
 }
 
+TEST(FusedYaw, EachEstimateDividedByItsGainThenWeighted) {
+  TrackerConfig c;
+  c.fused_paper_yaw_gain = 0.1;
+  c.fused_points_yaw_gain = 0.5;
+  c.fused_paper_weight = 0.25;
+  // 0.25 × 0.02/0.1 + 0.75 × 0.1/0.5 = 0.05 + 0.15
+  EXPECT_NEAR(fused_yaw_rad(0.02, 0.1, c), 0.2, 1e-12);
+  EXPECT_NEAR(fused_yaw_rad(-0.02, -0.1, c), -0.2, 1e-12);
+  EXPECT_DOUBLE_EQ(fused_yaw_rad(0.5, 1.5, c), M_PI / 2);  // clamped
+  set_option(c, "pose", "fused");
+  EXPECT_EQ(c.pose, PoseMethod::Fused);
+  set_option(c, "eye_subpixel", "0");
+  EXPECT_FALSE(c.eye_refine.subpixel);
+  EXPECT_THROW(set_option(c, "eye_subpixel", "2"), faceover::Error);
+}
+
 TEST(FaceTrackerInput, InvalidProfileIsAnError) {
   EXPECT_THROW(FaceTracker({}, ActorProfile{}), faceover::Error);
   TrackerConfig bad;

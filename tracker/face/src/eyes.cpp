@@ -251,6 +251,7 @@ cv::Point2d locate_eye_centre(const cv::Mat& bgr, cv::Point2d rough, double es, 
   const int cy1 = std::min(mag.rows - 1, cy0 + int(std::lround((s.up_per_es + s.down_per_es) * es * k)));
   double best = -1;
   cv::Point bp(-1, -1);
+  cv::Mat scores(cy1 - cy0 + 1, cx1 - cx0 + 1, CV_32F, cv::Scalar(0));
   for (int y = cy0; y <= cy1; ++y)
     for (int x = cx0; x <= cx1; ++x) {
       double acc = 0;
@@ -262,13 +263,24 @@ cv::Point2d locate_eye_centre(const cv::Mat& bgr, cv::Point2d rough, double es, 
         if (dot > 0) acc += double(dot) * dot;
       }
       const double score = acc * (255.0 - dark.at<float>(y, x));
+      scores.at<float>(y - cy0, x - cx0) = float(score);
       if (score > best) {
         best = score;
         bp = {x, y};
       }
     }
   if (bp.x < 0) return rough;
-  return {roi.x + (bp.x + 0.5) / k - 0.5, roi.y + (bp.y + 0.5) / k - 0.5};
+  cv::Point2d c(bp.x, bp.y);
+  if (s.subpixel) {
+    // The vertex of a parabola through the best score and its neighbours: the grid step is
+    // 1/60 ES, and its rounding alone moves the eye line by up to ±1° of roll.
+    const int sx = bp.x - cx0, sy = bp.y - cy0;
+    if (sx > 0 && sx < scores.cols - 1)
+      c.x += parabolic_offset(scores.at<float>(sy, sx - 1), scores.at<float>(sy, sx), scores.at<float>(sy, sx + 1));
+    if (sy > 0 && sy < scores.rows - 1)
+      c.y += parabolic_offset(scores.at<float>(sy - 1, sx), scores.at<float>(sy, sx), scores.at<float>(sy + 1, sx));
+  }
+  return {roi.x + (c.x + 0.5) / k - 0.5, roi.y + (c.y + 0.5) / k - 0.5};
 }
 
 std::optional<CascadeFace> CascadeEyeDetector::detect(const cv::Mat& bgr, cv::Rect search_px, bool gradient_centres) {

@@ -91,10 +91,12 @@ bool PointPose::set_neutral(const PointPoseNeutral& n) {
 
 std::optional<HeadPose> PointPose::estimate(cv::Point2d re, cv::Point2d le, cv::Point2d nose) {
   if (!valid()) return std::nullopt;
-  if (!have_guess_) {
-    rvec_ = cv::Vec3d(0, 0, 0);
-    tvec_ = neutral_t_;
-  }
+  // Three points have up to four exact solutions (P3P). Iterating from the last pose let one
+  // bad frame lock the pose into a mirrored head for good (cap12 with sub-pixel eyes: pitch
+  // +60° from frame ~600 to the end). Every frame starts from the neutral rotation instead,
+  // so the solution nearest to frontal is found; only the translation is carried over.
+  rvec_ = cv::Vec3d(0, 0, 0);
+  if (!have_guess_) tvec_ = neutral_t_;
   const std::vector<cv::Point2d> img{re, le, nose};
   cv::Vec3d r = rvec_, t = tvec_;
   bool ok = false;

@@ -28,11 +28,21 @@ cv::Rect around(cv::Point2d a, cv::Point2d b, double half_w, double half_h) {
 
 }  // namespace
 
+double fused_yaw_rad(double paper_yaw_rad, double points_yaw_rad, const TrackerConfig& c) {
+  const double w = std::clamp(c.fused_paper_weight, 0.0, 1.0);
+  const double paper = c.fused_paper_yaw_gain > 0 ? paper_yaw_rad / c.fused_paper_yaw_gain : 0.0;
+  const double points = c.fused_points_yaw_gain > 0 ? points_yaw_rad / c.fused_points_yaw_gain : 0.0;
+  return std::clamp(w * paper + (1 - w) * points, -M_PI / 2, M_PI / 2);
+}
+
 void set_option(TrackerConfig& c, const std::string& key, const std::string& value) {
   auto bad = [&]() { throw faceover::Error("tracker option '" + key + "': unknown value '" + value + "'"); };
   if (key == "eye_centres") {
     if (value == "darkest") c.eye_centres = EyeCentres::Darkest;
     else if (value == "gradient") c.eye_centres = EyeCentres::Gradient;
+    else bad();
+  } else if (key == "eye_subpixel") {
+    if (value == "0" || value == "1") c.eye_refine.subpixel = value == "1";
     else bad();
   } else if (key == "eye_refine") {
     if (value == "0" || value == "1") c.refine_eyes_every_frame = value == "1";
@@ -41,6 +51,7 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
     if (value == "paper") c.pose = PoseMethod::Paper;
     else if (value == "points") c.pose = PoseMethod::Points;
     else if (value == "points_pitch") c.pose = PoseMethod::PointsPitch;
+    else if (value == "fused") c.pose = PoseMethod::Fused;
     else bad();
   } else if (key == "recovery") {
     if (value == "widen") c.recovery = Recovery::WidenWindow;
@@ -71,7 +82,7 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
     }
   } else {
     throw faceover::Error("unknown tracker option '" + key +
-                          "' (eye_centres, eye_refine, pose, recovery, mouth_open, mouth_margin, nose_depth, eye_offset)");
+                          "' (eye_centres, eye_refine, eye_subpixel, pose, recovery, mouth_open, mouth_margin, nose_depth, eye_offset)");
   }
 }
 
@@ -371,6 +382,7 @@ void FaceTracker::point_pose(const cv::Mat& bgr, Observation& obs) {
   if (!last_point_pose_) return;  // keep the paper's angles until the nose has been seen
   // Roll stays the eye line (the paper's, the same for every method).
   if (config_.pose == PoseMethod::Points) obs.yaw_rad = last_point_pose_->yaw_rad;
+  if (config_.pose == PoseMethod::Fused) obs.yaw_rad = fused_yaw_rad(obs.yaw_rad, last_point_pose_->yaw_rad, config_);
   obs.pitch_rad = last_point_pose_->pitch_rad;
   obs.faps = to_faps({obs.yaw_rad, obs.pitch_rad, obs.roll_rad, 0, 1});
 }

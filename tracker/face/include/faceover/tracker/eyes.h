@@ -135,6 +135,9 @@ struct EyeCentreSearch {
   double up_per_es = 0.1;           ///< … this far up
   double down_per_es = 0.1;         ///< … and this far down
   double working_es_px = 60;        ///< the window is resized so that ES becomes this
+  /// Refine the best candidate to sub-pixel by a parabola through its neighbours' scores
+  /// (a candidate on the window's edge keeps that axis whole).
+  bool subpixel = false;
 };
 
 /// The centre of the iris (the pupil) near `rough_px` by the gradient method of Timm &

@@ -81,7 +81,8 @@ HeadPose estimate_pose(const PoseFeatures& f, const NeutralHead& n);
 // `nose_depth_per_es` nearer the camera than the eyes (a generic face: the tip and
 // nostrils stand ~0.3 ES in front of the eyes). The neutral frame is zero rotation by
 // construction. With three points solvePnP (SOLVEPNP_ITERATIVE) needs an initial guess:
-// the last frame's pose, or the neutral one.
+// the neutral rotation every frame (the solution nearest to frontal; three points have up
+// to four) and the last frame's translation.
 
 /// The neutral frame's three points (source pixels) and the assumed camera.
 struct PointPoseNeutral {
@@ -103,7 +104,7 @@ class PointPose {
   const PointPoseNeutral& neutral() const { return neutral_; }
   bool valid() const { return neutral_.valid() && model_ok_; }
   /// The rotation of this frame's points against the neutral model; nullopt when
-  /// solvePnP fails or the model is not set. Keeps the result as the next guess.
+  /// solvePnP fails or the model is not set. Keeps the translation as the next guess.
   std::optional<HeadPose> estimate(cv::Point2d right_eye_px, cv::Point2d left_eye_px, cv::Point2d nose_px);
   /// Forgets the last pose (the next guess is the neutral one), e.g. after a loss.
   void reset_guess() { have_guess_ = false; }

@@ -111,6 +111,10 @@ enum class PoseMethod : uint32_t {
   Paper = 1,    ///< the paper's formulas (pose.h estimate_pose)
   Points,       ///< cv::solvePnP of eyes + nose against the neutral frame (pose.h PointPose)
   PointsPitch,  ///< pitch from the points (translation is not rotation), yaw from the paper's head sides
+  /// Pitch from the points; yaw the mean of the paper's and the points', each divided by
+  /// its gain (tracker° per reference°) on the tune clip cap12 (`fused_*` below), so FAP 49
+  /// has the head's amplitude there. Not the default (docs/tracker.md).
+  Fused,
 };
 
 struct TrackerConfig {
@@ -135,7 +139,9 @@ struct TrackerConfig {
   bool normalise_illumination = false;  ///< beyond the paper, before the wrinkle detectors
   EyeCentres eye_centres = EyeCentres::Gradient;
   bool refine_eyes_every_frame = true;  ///< move each matched eye onto the iris centre
-  EyeCentreSearch eye_refine{0.08, 0.06, 0.06, 60};  ///< the per-frame search (small: templates are centred)
+  /// The per-frame search (small: templates are centred), sub-pixel: it took cap12's roll
+  /// error from 0.57° to 0.47° and won roll on every validation clip (docs/tracker.md).
+  EyeCentreSearch eye_refine{0.08, 0.06, 0.06, 60, true};
   /// PointsPitch won pitch on the validation clips (docs/tracker.md); its gain is 1.4–2.3×
   /// the reference's, so the avatar's pitch is exaggerated.
   PoseMethod pose = PoseMethod::PointsPitch;
@@ -154,15 +160,21 @@ struct TrackerConfig {
   double nose_width_per_es = 0.5, nose_height_per_es = 0.4;
   double nose_min_quality = 0.5;
   double nose_depth_per_es = 0.3;  ///< the model's nose in front of the eyes (pose.h PointPose)
+  /// PoseMethod::Fused: yaw = w·paper/g_paper + (1 − w)·points/g_points, clamped to ±90°.
+  double fused_paper_yaw_gain = 0.11, fused_points_yaw_gain = 0.75, fused_paper_weight = 0.5;
   MouthOpen mouth_open = MouthOpen::Calibrated;
   MouthCalibrationRule mouth_calibration{};
 };
 
 /// Sets one TrackerConfig field by name from text, for command lines and tools:
-/// `eye_centres` = darkest|gradient, `eye_refine` = 0|1, `pose` = paper|points|points_pitch,
+/// `eye_centres` = darkest|gradient, `eye_refine` = 0|1, `eye_subpixel` = 0|1 (the per-frame
+/// refinement's EyeCentreSearch::subpixel), `pose` = paper|points|points_pitch|fused,
 /// `recovery` = widen|cascade, `mouth_open` = fixed|calibrated, `mouth_margin` = <ES>,
 /// `nose_depth` = <ES>, `eye_offset` = <ES>. Throws faceover::Error naming the key or the value.
 void set_option(TrackerConfig& config, const std::string& key, const std::string& value);
+
+/// PoseMethod::Fused's yaw from the paper's and the point pose's (radians, MPEG-4 sign).
+double fused_yaw_rad(double paper_yaw_rad, double points_yaw_rad, const TrackerConfig& config);
 
 class FaceTracker {
  public:
