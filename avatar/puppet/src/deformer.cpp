@@ -17,6 +17,9 @@ using model::Part;
 
 constexpr float kLidClearance_m = 0.0005f;  // a closing lid stays this far outside the eyeball
 constexpr float kNearEye_m = 0.006f;        // skin within R + this of an eyeball is checked
+constexpr float kJawBelowMouth_m = 0.008f;  // beside the mouth, J rises across its line over twice this
+constexpr float kJawThroat_m = 0.040f;      // and falls to 0 this far below the mandible line
+constexpr float kJawSide_m = 0.015f;        // and past the jaw angles
 constexpr float kLidTaper_m = 0.010f;       // a lid's closure fades out this far from its rim
 constexpr float kLidOverlap_m = 0.0004f;    // how far a shut upper lid tucks past the lower
 constexpr float kShutLidClearance_m = 0.0010f;  // a shut lid's least distance outside the ball
@@ -63,6 +66,21 @@ Deformer::Deformer(const model::Head& neutral, PuppetryWeights weights)
   for (const char* id : {"10.1", "10.2", "10.3", "10.4", "10.5", "10.6"}) ears += require_fdp(neutral_, id).position;
   jaw_hinge_ = glm::vec3(0.0f, ears.y / 6.0f, ears.z / 6.0f);
 
+  // How much of the jaw's motion each skin vertex and each control takes.
+  for (const char* id : {"2.14", "2.13"}) mandible_.push_back(require_fdp(neutral_, id).position);
+  std::sort(mandible_.begin(), mandible_.end(), [](glm::vec3 a, glm::vec3 b) { return a.x < b.x; });
+  mouth_y_ = 0.5f * (require_fdp(neutral_, "8.3").position.y + require_fdp(neutral_, "8.4").position.y);
+  mouth_corner_x_ = 0.5f * (std::abs(require_fdp(neutral_, "8.3").position.x) + std::abs(require_fdp(neutral_, "8.4").position.x));
+  jaw_follow_.resize(skin.positions.size());
+  for (size_t v = 0; v < skin.positions.size(); ++v) jaw_follow_[v] = jaw_follow_at(skin.positions[v], neutral_.skin_regions[v]);
+  for (const auto& c : weights_.controls) {
+    const model::FdpLocation* loc = nullptr;
+    if (c.fdp)
+      if (auto it = neutral_.fdps.find(c.fdp->to_string()); it != neutral_.fdps.end()) loc = &it->second;
+    control_neutral_.push_back(loc ? loc->position : glm::vec3(0.0f));
+    control_jaw_.push_back(loc && loc->part == Part::Skin ? jaw_follow_[static_cast<size_t>(loc->vertex)] : 0.0f);
+  }
+
   // The neck bends: none of the head rotation at the cut edge, all of it just under the chin.
   const float span = chin_.y - neutral_.y_min;
   const float follow_lo = neutral_.y_min + 0.1f * span, follow_hi = chin_.y - 0.1f * span;
@@ -100,6 +118,30 @@ Deformer::Deformer(const model::Head& neutral, PuppetryWeights weights)
   cavity_half_height_ = 0.5f * (hi - lo);
   weld_groups_ = model::texture_seam_groups(skin);
   build_lids();
+}
+
+float Deformer::jaw_follow_at(glm::vec3 p, model::SkinRegion region) const {
+  if (region == model::SkinRegion::UpperLip || region == model::SkinRegion::UpperEyelid ||
+      region == model::SkinRegion::LowerEyelid)
+    return 0.0f;
+  // The lower lip rides on the jaw, the upper lip stays with the skull; beyond the
+  // mouth's corners the cheek blends across the mouth line over a band that widens
+  // from nothing at the corner.
+  float below_mouth = 1.0f;
+  if (region != model::SkinRegion::LowerLip) {
+    const float band = 0.0002f + kJawBelowMouth_m * smoothstep(mouth_corner_x_, mouth_corner_x_ + 0.012f, std::abs(p.x));
+    below_mouth = smoothstep(mouth_y_ + band, mouth_y_ - band, p.y);
+  }
+  // The mandible line's height at x: a parabola from the chin (2.1) to the jaw angles
+  // (2.13/2.14), flat beyond them; smooth, so the jaw's edge has no kink at an FDP.
+  const float angle_x = 0.5f * (mandible_.back().x - mandible_.front().x);
+  const float angle_y = 0.5f * (mandible_.back().y + mandible_.front().y);
+  const float u = std::min(std::abs(p.x) / angle_x, 1.0f);
+  const float line_y = chin_.y + (angle_y - chin_.y) * u * u;
+  const float above_throat = 1.0f - smoothstep(0.0f, kJawThroat_m, line_y - p.y);
+  const float inside_angles = 1.0f - smoothstep(angle_x, angle_x + kJawSide_m, std::abs(p.x));
+  const float in_front = smoothstep(jaw_hinge_.z, mandible_.back().z + 0.01f, p.z);
+  return below_mouth * above_throat * inside_angles * in_front;
 }
 
 // The rims are the lid-labelled skin vertices on the eye openings' border edges (edges
@@ -188,18 +230,31 @@ void Deformer::build_lids() {
 }
 
 const model::Head& Deformer::deform(const FacePose& pose) {
-  // 1. Skin from the controls.
+  // 1. The jaw: rotation about the hinge taking the chin along its displacement.
+  const glm::vec3 chin_d = pose.fdp_displacement_m[static_cast<size_t>(mpeg4::FdpId::parse("2.1").dense_index())];
+  const glm::vec2 from(chin_.y - jaw_hinge_.y, chin_.z - jaw_hinge_.z);
+  const glm::vec2 to(chin_.y + chin_d.y - jaw_hinge_.y, chin_.z + chin_d.z - jaw_hinge_.z);
+  const float jaw_angle = std::atan2(to.y, to.x) - std::atan2(from.y, from.x);
+  const glm::mat3 jaw_rotation = glm::mat3(glm::rotate(glm::mat4(1.0f), jaw_angle, glm::vec3(1, 0, 0)));
+  const glm::vec3 jaw_shift = chin_ + chin_d - (jaw_hinge_ + jaw_rotation * (chin_ - jaw_hinge_));
+  auto jaw = [&](glm::vec3 p) { return jaw_hinge_ + jaw_rotation * (p - jaw_hinge_) + jaw_shift; };
+  // 2. Skin from the controls, on the jaw where J says.
   std::vector<glm::vec3> control_d(weights_.controls.size(), glm::vec3(0.0f));
-  for (size_t c = 0; c < control_d.size(); ++c)
-    if (control_fdp_[c] >= 0) control_d[c] = pose.fdp_displacement_m[static_cast<size_t>(control_fdp_[c])];
+  for (size_t c = 0; c < control_d.size(); ++c) {
+    if (control_fdp_[c] < 0) continue;
+    const glm::vec3 on_jaw = control_jaw_[c] * (jaw(control_neutral_[c]) - control_neutral_[c]);
+    control_d[c] = pose.undriven.test(static_cast<size_t>(control_fdp_[c]))
+                       ? glm::vec3(0.0f)
+                       : pose.fdp_displacement_m[static_cast<size_t>(control_fdp_[c])] - on_jaw;
+  }
   const auto& skin0 = neutral_.part(Part::Skin).mesh.positions;
   auto& skin = posed_.part(Part::Skin).mesh;
   for (size_t v = 0; v < skin0.size(); ++v) {
-    glm::vec3 d(0.0f);
+    glm::vec3 d = jaw_follow_[v] > 0.0f ? jaw_follow_[v] * (jaw(skin0[v]) - skin0[v]) : glm::vec3(0.0f);
     for (uint32_t k = weights_.offsets[v]; k < weights_.offsets[v + 1]; ++k) d += weights_.weight[k] * control_d[weights_.control[k]];
     skin.positions[v] = skin0[v] + d;
   }
-  // 2. Lids close by the local gap (see the header), then slide over the eyeballs,
+  // 3. Lids close by the local gap (see the header), then slide over the eyeballs,
   // never through them.
   float shut[2] = {0.0f, 0.0f};  // per eye, how far its lids are closed (0..1)
   for (int eye = 0; eye < 2; ++eye) {
@@ -245,14 +300,7 @@ const model::Head& Deformer::deform(const FacePose& pose) {
     const float least = glm::mix(n.min_distance, n.shut_distance, shut[n.eye]);
     if (d < least && d > 1e-9f) p = eye_centre_[n.eye] + out * (least / d);
   }
-  // 3. The jaw: rotation about the hinge taking the chin along its displacement.
-  const glm::vec3 chin_d = pose.fdp_displacement_m[static_cast<size_t>(mpeg4::FdpId::parse("2.1").dense_index())];
-  const glm::vec2 from(chin_.y - jaw_hinge_.y, chin_.z - jaw_hinge_.z);
-  const glm::vec2 to(chin_.y + chin_d.y - jaw_hinge_.y, chin_.z + chin_d.z - jaw_hinge_.z);
-  const float jaw_angle = std::atan2(to.y, to.x) - std::atan2(from.y, from.x);
-  const glm::mat3 jaw_rotation = glm::mat3(glm::rotate(glm::mat4(1.0f), jaw_angle, glm::vec3(1, 0, 0)));
-  const glm::vec3 jaw_shift = chin_ + chin_d - (jaw_hinge_ + jaw_rotation * (chin_ - jaw_hinge_));
-  auto jaw = [&](glm::vec3 p) { return jaw_hinge_ + jaw_rotation * (p - jaw_hinge_) + jaw_shift; };
+  // 4. Teeth and tongue on the jaw.
   for (Part part : {Part::LowerTeeth, Part::Tongue}) {
     const auto& m0 = neutral_.part(part).mesh;
     auto& m = posed_.part(part).mesh;
@@ -271,7 +319,7 @@ const model::Head& Deformer::deform(const FacePose& pose) {
     }
     model::compute_normals(m, false);
   }
-  // 4. Eyeballs turn about their centres (yaw about +y, then pitch about +x).
+  // 5. Eyeballs turn about their centres (yaw about +y, then pitch about +x).
   for (int eye = 0; eye < 2; ++eye) {
     const glm::vec2 angles = eye == 0 ? pose.left_eye_rad : pose.right_eye_rad;
     const glm::mat3 turn = glm::mat3_cast(glm::angleAxis(angles.x, glm::vec3(0, 1, 0)) * glm::angleAxis(angles.y, glm::vec3(1, 0, 0)));
@@ -286,7 +334,7 @@ const model::Head& Deformer::deform(const FacePose& pose) {
   // The upper teeth stay with the skull: start from the neutral, like every rigid part.
   posed_.part(Part::UpperTeeth).mesh.positions = neutral_.part(Part::UpperTeeth).mesh.positions;
   posed_.part(Part::UpperTeeth).mesh.normals = neutral_.part(Part::UpperTeeth).mesh.normals;
-  // 5. The head turns about the top of the spine, the neck blending it out.
+  // 6. The head turns about the top of the spine, the neck blending it out.
   const glm::quat head = rotation_yaw_pitch_roll(pose.head_rotation_rad);
   const bool turned = glm::angle(head) > 1e-7f;
   if (turned) {
@@ -305,7 +353,7 @@ const model::Head& Deformer::deform(const FacePose& pose) {
       }
     }
   }
-  // 6. Skin normals; FDP positions follow their vertices.
+  // 7. Skin normals; FDP positions follow their vertices.
   model::compute_normals(skin, weld_groups_);
   posed_.refresh_fdp_positions();
   if (auto it = posed_.fdps.find("11.5"); it != posed_.fdps.end())

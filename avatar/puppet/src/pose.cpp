@@ -52,8 +52,10 @@ FacePose pose_from_faps(const anim::FapFileFrame& frame, const mpeg4::Fapu& fapu
     }
   }
   FacePose pose;
+  pose.undriven.set();
   for (const auto& info : mpeg4::fap_table()) {
     if (!mask.test(static_cast<size_t>(info.number - 1)) || info.kind != mpeg4::FapKind::Translation || !info.fdp) continue;
+    pose.undriven.reset(static_cast<size_t>(info.fdp->dense_index()));
     const auto t = info.translation();
     if (!t) continue;
     const double metres = value[static_cast<size_t>(info.number - 1)] * fapu.unit(info.unit) * t->second;

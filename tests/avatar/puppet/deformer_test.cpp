@@ -1,7 +1,9 @@
 // Per-tick deformation of the generic head.
 #include "faceover/puppet/deformer.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
@@ -118,6 +120,37 @@ TEST_P(DeformerTest, OpenJawMovesTheChinByTheFapuArithmeticAndLeavesTheForeheadS
   EXPECT_LT(lower[0].y - lower0[0].y, -0.5 * value * d.fapu().mns);
   EXPECT_NEAR(glm::distance(lower[0], lower[1]), glm::distance(lower0[0], lower0[1]), 1e-6f) << "rigid";
   EXPECT_LT(glm::distance(posed.part(Part::UpperTeeth).mesh.positions[0], neutral.part(Part::UpperTeeth).mesh.positions[0]), 1e-7f);
+}
+
+// The bend of the displacement down the front midline from the chin to the neck:
+// the largest second difference between neighbouring midline vertices (each row),
+// over the chin's displacement. A crease is a large one at a single row.
+float chin_to_throat_bend(const model::Head& neutral, const model::Head& posed) {
+  const auto& skin0 = neutral.part(Part::Skin).mesh.positions;
+  const auto& skin = posed.part(Part::Skin).mesh.positions;
+  const float chin_y = neutral.fdps.at("2.1").position.y;
+  std::vector<size_t> midline;
+  for (size_t v = 0; v < skin0.size(); ++v)
+    if (std::abs(skin0[v].x) < 1e-4f && skin0[v].z > 0.0f && skin0[v].y < chin_y + 0.010f && skin0[v].y > chin_y - 0.060f)
+      midline.push_back(v);
+  std::sort(midline.begin(), midline.end(), [&](size_t a, size_t b) { return skin0[a].y > skin0[b].y; });
+  EXPECT_GT(midline.size(), 8u);
+  const size_t chin_v = static_cast<size_t>(neutral.fdps.at("2.1").vertex);
+  const float chin_d = glm::length(skin[chin_v] - skin0[chin_v]);
+  float worst = 0;
+  for (size_t i = 1; i + 1 < midline.size(); ++i) {
+    auto d = [&](size_t k) { return skin[midline[k]] - skin0[midline[k]]; };
+    worst = std::max(worst, glm::length(d(i + 1) - 2.0f * d(i) + d(i - 1)));
+  }
+  return worst / chin_d;
+}
+
+TEST_P(DeformerTest, AnOpeningJawBendsTheSkinUnderTheChinWithoutACrease) {
+  Deformer d = make();
+  const model::Head& posed = d.deform(open_jaw(d.fapu(), 1000));
+  const float bend = chin_to_throat_bend(testing::generic_head(), posed);
+  std::printf("chin-to-throat bend: %.3f of the chin's displacement\n", bend);
+  EXPECT_LT(bend, 0.15f);
 }
 
 TEST_P(DeformerTest, OpeningTheJawOpensTheLipsWithoutAWeb) {

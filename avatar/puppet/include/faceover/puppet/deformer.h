@@ -8,7 +8,17 @@
 //     faceover::ImageRGBA layer = view.render(camera, placement, lighting);
 //
 // What deform() does, in head space (metres, MPEG-4 axes), then the head rotation:
-//   - skin: p = p0 + sum_j w_j d_j over the vertex's controls (weights.h);
+//   - skin: p = p0 + J(p0) jaw(p0) + sum_j w_j (d_j - J_j jaw(q_j)) over the vertex's
+//     controls (weights.h), where jaw(p) is the jaw's rigid displacement (below) and
+//     J in [0, 1] how much of it a point takes: 1 on the lower lip, the chin and the
+//     jaw's underside, 0 on the upper lip, across the mouth line beside the corners
+//     over a band widening from the corner, fading to 0 down the throat (40 mm below
+//     the mandible line, a parabola from 2.1 to the jaw angles 2.13/2.14), past the
+//     jaw angles and behind the hinge.
+//     So an opening jaw carries the whole lower face and the skin under it instead of
+//     pulling the chin to a point and creasing the throat at the FDPs' hull, while the
+//     FDPs still say where the lips go. An FDP the stream does not drive
+//     (FacePose::undriven) rides on the jaw: its d_j is J_j jaw(q_j);
 //   - eyelids close by the local lid gap (FAPs 19–22): the lids' rims follow the
 //     closure of their centre FDP (3.1–3.4) as a fraction f of the neutral centre gap,
 //     and a rim vertex at x moves f times the gap between the upper and lower rim at
@@ -102,6 +112,12 @@ class Deformer {
   mpeg4::Fapu fapu_;
   std::vector<int> control_fdp_;       // per control: FDP dense index, -1 for an anchor
   std::vector<float> head_follow_;     // per skin vertex
+  std::vector<float> jaw_follow_;      // J per skin vertex
+  std::vector<float> control_jaw_;     // J per control (0 for anchors)
+  std::vector<glm::vec3> control_neutral_;  // per control: its FDP's neutral position
+  float jaw_follow_at(glm::vec3 p, model::SkinRegion region) const;
+  std::vector<glm::vec3> mandible_;    // the jaw angles 2.14, 2.13 (x increasing)
+  float mouth_y_ = 0, mouth_corner_x_ = 0;
   std::vector<NearEye> near_eye_;
   EyeLids lids_[2];
   std::vector<float> lid_rim_dy_;  // scratch of deform()

@@ -32,6 +32,10 @@ struct FacePose {
   glm::vec3 head_rotation_rad{0.0f};   ///< (pitch 48, yaw 49, roll 50)
   glm::vec2 left_eye_rad{0.0f};        ///< (yaw 23, pitch 25)
   glm::vec2 right_eye_rad{0.0f};       ///< (yaw 24, pitch 26)
+  /// FDPs the stream does not drive (a .fap moves only the FDPs of its FAPs): they
+  /// ride on the jaw (deformer.h) instead of holding their neutral place. Empty (the
+  /// chain's extended set, or a pose built by hand) = every FDP is driven.
+  std::bitset<mpeg4::kFdpCount> undriven;
 };
 
 /// The avatar's FAPU measured on its neutral FDPs (metres).
