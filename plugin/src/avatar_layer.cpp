@@ -77,6 +77,7 @@ std::shared_ptr<AvatarAsset> make_asset(std::string name, model::Head head, pupp
   for (const model::HeadPart& part : asset->head.parts) {
     asset->live_indices.push_back(
         render::simplify(part.mesh, kLiveTriangleFraction, kLiveMaxError_m, asset->name).indices);
+    asset->live_adjacency.push_back(render::triangle_adjacency(part.mesh.positions, asset->live_indices.back()));
     asset->triangles += part.mesh.indices.size() / 3;
     asset->live_triangles += asset->live_indices.back().size() / 3;
   }
@@ -108,6 +109,7 @@ struct AvatarLayer::State {
   cv::Size target;
   int supersample = 0;
   render::Antialiasing method = render::Antialiasing::Silhouette;
+  std::vector<std::vector<uint32_t>> band;  // per draw item, this tick's silhouette band
 
   void use(std::shared_ptr<const AvatarAsset> next) {
     view.reset();
@@ -206,12 +208,24 @@ AvatarTile AvatarLayer::render(const anim::FapFrame& frame, const Settings& sett
     // The head is closed towards the camera: culling what faces away saves the
     // rasteriser a third of its work.
     std::vector<render::DrawItem> items = s->view->draw_items(model);
+    const render::Camera camera = crop(framing, covered).camera;
+    s->band.resize(items.size());
     for (size_t k = 0; k < items.size(); ++k) {
       items[k].cull_back_faces = settings.cull_back_faces;
       items[k].blend = render::Blend::Opaque;  // skin, eyes and teeth are opaque
-      if (k < s->asset->live_indices.size()) items[k].indices = &s->asset->live_indices[k];
+      if (k >= s->asset->live_indices.size()) continue;
+      items[k].indices = &s->asset->live_indices[k];
+      // Culled, the outline is where front faces meet back faces or a border: the
+      // antialiasing counts samples along it only.
+      if (settings.cull_back_faces && settings.antialias > 1) {
+        s->band[k] = render::silhouette_band(items[k].mesh->positions, s->asset->live_indices[k],
+                                             s->asset->live_adjacency[k],
+                                             camera.projection * camera.view * items[k].model,
+                                             glm::ivec2(covered.width, covered.height));
+        items[k].coverage_indices = &s->band[k];
+      }
     }
-    tile.image = s->renderer->render_pixels(items, crop(framing, covered).camera, glm::vec4(0.0f), light);
+    tile.image = s->renderer->render_pixels(items, camera, glm::vec4(0.0f), light);
     tile.times.render_us = since_us(t1);
     const render::RenderTimes rt = s->renderer->last_times();
     tile.times.draw_us = rt.draw_us;

@@ -369,49 +369,49 @@ namespace {
 
 // Antialiasing::Silhouette's last step, on the single-sampled colour `rgba` (CV_16FC4 or
 // CV_32FC4, premultiplied) and the resolved silhouette coverage `coverage` (CV_8UC1, 255
-// = every sample covered): a pixel the silhouette covers partly gets its own colour,
-// or (when its centre missed every triangle) the mean unpremultiplied colour of the
-// 4-neighbours whose centres were hit, times the coverage. Pixels wholly inside or
-// wholly outside are left as drawn (outside: cleared), so the interior is untouched.
+// = every sample covered; 0 also where the band drew nothing). Only the single-sampled
+// outline's pixels change (those drawn with a 4-neighbour not drawn, and those not
+// drawn with a 4-neighbour drawn), so the band need only reach about a pixel inside
+// the outline: a drawn one is scaled by its coverage, an undrawn one takes the mean
+// unpremultiplied colour of its drawn 4-neighbours times its coverage. A drawn pixel
+// with no coverage (outside the band) is left as drawn.
 template <typename T>
 void blend_edges(cv::Mat& rgba, const cv::Mat& coverage) {
   const int w = rgba.cols, h = rgba.rows;
   auto px = [&](int x, int y) { return rgba.ptr<T>(y) + 4 * x; };
+  auto drawn = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h && static_cast<float>(px(x, y)[3]) > 0; };
   struct Fill {
     T* p;
     float rgb[3];
     float c;
   };
-  std::vector<Fill> fills;  // outside-centre edge pixels, written after every one is read
+  std::vector<Fill> fills;  // undrawn outline pixels, written after every one is read
   for (int y = 0; y < h; ++y) {
     const uint8_t* cov = coverage.ptr<uint8_t>(y);
     for (int x = 0; x < w; ++x) {
       const uint8_t c8 = cov[x];
+      if (c8 == 0 || c8 == 255) continue;
       T* p = px(x, y);
-      const float a = static_cast<float>(p[3]);
-      if (c8 == 255 && a > 0) continue;
-      if (c8 == 0) {
-        if (a != 0)
-          for (int k = 0; k < 4; ++k) p[k] = T(0.0f);
-        continue;
-      }
       const float c = static_cast<float>(c8) / 255.0f;
-      if (a > 0) {  // scaling keeps the unpremultiplied colour a neighbour reads below
-        for (int k = 0; k < 4; ++k) p[k] = T(static_cast<float>(p[k]) * c);
+      const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
+      if (static_cast<float>(p[3]) > 0) {
+        bool outline = false;
+        for (int k = 0; k < 4; ++k) outline = outline || !drawn(nx[k], ny[k]);
+        // scaling keeps the unpremultiplied colour an undrawn neighbour reads below
+        if (outline)
+          for (int k = 0; k < 4; ++k) p[k] = T(static_cast<float>(p[k]) * c);
         continue;
       }
       Fill f{p, {0, 0, 0}, c};
       int n = 0;
-      const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
       for (int k = 0; k < 4; ++k) {
-        if (nx[k] < 0 || ny[k] < 0 || nx[k] >= w || ny[k] >= h) continue;
+        if (!drawn(nx[k], ny[k])) continue;
         const T* q = px(nx[k], ny[k]);
         const float qa = static_cast<float>(q[3]);
-        if (qa <= 0) continue;
         for (int i = 0; i < 3; ++i) f.rgb[i] += static_cast<float>(q[i]) / qa;
         ++n;
       }
-      if (n == 0) continue;  // no neighbour's centre was hit: left transparent
+      if (n == 0) continue;  // no neighbour was drawn: left transparent
       for (float& v : f.rgb) v /= static_cast<float>(n);
       fills.push_back(f);
     }
@@ -532,7 +532,12 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
     for (GLuint index : {1u, 2u, 3u}) glDisableVertexAttribArray(index);
     for (size_t k = 0; k < items.size(); ++k) {
       const DrawItem& it = items[k];
-      const std::vector<uint32_t>& indices = triangles(k);
+      const std::vector<uint32_t>& indices = it.coverage_indices ? *it.coverage_indices : triangles(k);
+      if (it.coverage_indices) {
+        if (indices.size() % 3 != 0) throw Error("render: draw item " + std::to_string(k) + ": coverage index count is not a multiple of 3");
+        for (uint32_t i : indices)
+          if (i >= it.mesh->positions.size()) throw Error("render: draw item " + std::to_string(k) + ": coverage index out of range");
+      }
       if (indices.empty()) continue;
       const glm::mat4 mvp = camera.projection * camera.view * it.model;
       glUniformMatrix4fv(d.cov_u_mvp, 1, GL_FALSE, glm::value_ptr(mvp));

@@ -28,8 +28,9 @@
 //       Antialiasing::Silhouette draws the colour single-sampled at 1x, then the same
 //       triangles again (same culling, no depth, no shading) into an 8-bit multisample
 //       target of n^2 samples (capped as above) whose resolve is the silhouette's
-//       coverage; pixels on the silhouette are scaled by it, and those whose centre
-//       missed every triangle take the mean colour of the 4-neighbours that were hit.
+//       coverage; the single-sampled outline's pixels are scaled by it, and those whose
+//       centre missed every triangle take the mean colour of the 4-neighbours that were
+//       hit. DrawItem::coverage_indices narrows the pass to a band along the outline.
 //       The outline is antialiased like Multisample's; edges inside the silhouette (an
 //       ear over the cheek) are not. What the live layer uses: on llvmpipe it costs a
 //       fraction of Multisample (docs/performance.md).
@@ -173,6 +174,10 @@ struct DrawItem {
   /// a simplified mesh (render/simplify.h) drawn from the dense mesh's positions and
   /// normals. Must stay valid during render().
   const std::vector<uint32_t>* indices = nullptr;
+  /// Antialiasing::Silhouette only: when set, the triangles its coverage pass draws
+  /// instead of all of them: a band along the outline (render/silhouette.h), enough
+  /// for every pixel within about a pixel of it. Must stay valid during render().
+  const std::vector<uint32_t>* coverage_indices = nullptr;
 };
 
 class Renderer {
