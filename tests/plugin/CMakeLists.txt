@@ -30,7 +30,8 @@ faceover_test(plugin_end_to_end_test SOURCES end_to_end_test.cpp
   LIBS faceover::support nlohmann_json::nlohmann_json OpenEXR::OpenEXR Imath::Imath
   PROPERTIES FIXTURES_REQUIRED faceover_e2e)
 add_dependencies(plugin_end_to_end_test faceover_plugin vshost)
-target_compile_definitions(plugin_end_to_end_test PRIVATE FACEOVER_E2E_OUT="${FACEOVER_E2E_OUT}")
+target_compile_definitions(plugin_end_to_end_test PRIVATE FACEOVER_E2E_OUT="${FACEOVER_E2E_OUT}"
+  VSHOST_PATH="$<TARGET_FILE:vshost>" FACEOVER_PLUGIN_PATH="$<TARGET_FILE:faceover_plugin>")
 
 # Live mode: capture and tracking on the plugin's threads; the tick never waits.
 faceover_test(plugin_live_test SOURCES live_test.cpp LIBS faceover::abi ${CMAKE_DL_LIBS}

@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include <filesystem>
@@ -64,9 +65,10 @@ constexpr double kHeadX = 0.3 * kW, kHeadY = 0.42 * kH, kHeadPx = 0.45 * kH;
 struct Layer {
   std::vector<float> rgba;
   Imf::TimeCode timecode;
-  const float* at(int x, int y) const { return &rgba[(static_cast<size_t>(y) * kW + x) * 4]; }
+  int width = kW;
+  const float* at(int x, int y) const { return &rgba[(static_cast<size_t>(y) * width + x) * 4]; }
 };
-Layer read_layer(const fs::path& exr) {
+Layer read_layer(const fs::path& exr, int w = kW, int h = kH) {
   Imf::MultiPartInputFile file(exr.c_str());
   int part = -1;
   for (int i = 0; i < file.parts(); ++i)
@@ -74,14 +76,15 @@ Layer read_layer(const fs::path& exr) {
   if (part < 0) throw std::runtime_error(exr.string() + ": no 'avatar' part");
   Imf::InputPart in(file, part);
   const Imath::Box2i dw = in.header().dataWindow();
-  std::vector<half> px(static_cast<size_t>(kW) * kH * 4, half(0.0f));
+  std::vector<half> px(static_cast<size_t>(w) * h * 4, half(0.0f));
   Imf::FrameBuffer fb;
   const char* names[4] = {"R", "G", "B", "A"};
   for (int c = 0; c < 4; ++c)
-    fb.insert(names[c], Imf::Slice(Imf::HALF, reinterpret_cast<char*>(px.data() + c), 8, 8 * kW));
+    fb.insert(names[c], Imf::Slice(Imf::HALF, reinterpret_cast<char*>(px.data() + c), 8, 8 * static_cast<size_t>(w)));
   in.setFrameBuffer(fb);
   if (!dw.isEmpty()) in.readPixels(dw.min.y, dw.max.y);
   Layer l;
+  l.width = w;
   l.rgba.assign(px.begin(), px.end());
   if (const auto* tc = in.header().findTypedAttribute<Imf::TimeCodeAttribute>("timeCode")) l.timecode = tc->value();
   return l;
@@ -289,4 +292,37 @@ TEST_F(EndToEnd, LockstepLayersAreBitIdenticalAcrossRuns) {
     const Layer la = read_layer(frame_exr(a, i)), ll = read_layer(frame_exr(run_once().out, i));
     EXPECT_EQ(std::memcmp(la.rgba.data(), ll.rgba.data(), la.rgba.size() * sizeof(float)), 0) << "tick " << i;
   }
+}
+
+// Pixel aspect end to end: vshost tells the plugin the output's pixels are twice as wide
+// as tall; the avatar is then drawn half as many pixels wide, so once shown on square
+// pixels (width x pixel aspect) the head keeps the proportions of the square-pixel run.
+// No camera: the neutral avatar, lockstep so it is drawn from the first tick.
+TEST(EndToEndPixelAspect, TheHeadKeepsItsProportionsOnNonSquarePixels) {
+  constexpr int w = 640, h = 360;
+  auto run = [&](const std::string& aspect) {
+    const fs::path out = fs::path(FACEOVER_E2E_OUT).parent_path() / ("e2e_pixel_aspect_" + aspect.substr(0, 1));
+    fs::remove_all(out);
+    const std::string cmd = std::string(VSHOST_PATH) + " --plugin " + FACEOVER_PLUGIN_PATH +
+                            " --frames 2 --width 640 --height 360 --pixel-aspect " + aspect +
+                            " --param camera_sync=lockstep --param head_height=0.5 --out " + (out / "exr").string() +
+                            " > " + (out.string() + ".log") + " 2>&1";
+    fs::create_directories(out);
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const Layer l = read_layer(out / "exr" / "frame_000001.exr", w, h);
+    int x0 = w, x1 = -1, y0 = h, y1 = -1;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if (l.at(x, y)[3] > 0.5f) {
+          x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+        }
+    EXPECT_GE(x1, x0) << "no avatar with pixel aspect " << aspect;
+    return std::pair<double, double>(x1 - x0 + 1, y1 - y0 + 1);
+  };
+  const auto [sw, sh] = run("1");
+  const auto [aw, ah] = run("2/1");
+  std::printf("square pixels: %.0f x %.0f px; pixel aspect 2: %.0f x %.0f px\n", sw, sh, aw, ah);
+  EXPECT_NEAR(ah, sh, 1.0) << "the head's height in lines does not depend on the pixels' width";
+  EXPECT_NEAR(aw, 0.5 * sw, 1.5) << "twice-wide pixels: half as many across";
+  EXPECT_NEAR((aw * 2.0) / ah, sw / sh, 0.05 * sw / sh) << "width/height on square pixels";
 }
