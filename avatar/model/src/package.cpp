@@ -1,6 +1,7 @@
 // Avatar packages: manifest JSON, glTF 2.0 mesh through assimp, EXR texture, FDP map.
 #include "faceover/model/package.h"
 
+#include <cstdint>
 #include <fstream>
 #include <sstream>
 
@@ -29,6 +30,29 @@ glm::vec3 read_vec(const nlohmann::json& j, const std::string& where) {
   if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() || !j[2].is_number())
     throw Error(where + ": must be [x, y, z]");
   return {j[0].get<float>(), j[1].get<float>(), j[2].get<float>()};
+}
+
+// assimp (5.2) trusts a glb header's total and chunk lengths (0xffffffff made it clear
+// ~4 GiB), and hands a file that is not glTF to its other importers; so the header is
+// checked against the file first (glTF 2.0 spec, "GLB File Format Specification").
+void check_glb_header(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw Error(p.string() + ": missing or unreadable");
+  const auto size = std::filesystem::file_size(p);
+  unsigned char h[20] = {};
+  in.read(reinterpret_cast<char*>(h), sizeof h);
+  auto u32 = [&](int at) {
+    return static_cast<uint32_t>(h[at]) | static_cast<uint32_t>(h[at + 1]) << 8 | static_cast<uint32_t>(h[at + 2]) << 16 |
+           static_cast<uint32_t>(h[at + 3]) << 24;
+  };
+  if (in.gcount() != sizeof h || std::string(reinterpret_cast<char*>(h), 4) != "glTF")
+    throw Error(p.string() + ": not a glTF 2.0 binary (no \"glTF\" header)");
+  if (u32(4) != 2) throw Error(p.string() + ": glTF binary version " + std::to_string(u32(4)) + ", this build reads 2");
+  if (u32(8) != size)
+    throw Error(p.string() + ": the glTF header's length " + std::to_string(u32(8)) + " is not the file's " +
+                std::to_string(size) + " bytes (cut or damaged)");
+  if (std::string(reinterpret_cast<char*>(h) + 16, 4) != "JSON" || u32(12) > size - 20)
+    throw Error(p.string() + ": the first glTF chunk is not JSON within the file (damaged)");
 }
 
 std::string read_text(const std::filesystem::path& p) {
@@ -175,6 +199,7 @@ AvatarPackage load_package(const std::filesystem::path& dir) {
   const auto mesh_path = dir / field(mesh, "file", "mesh.").get<std::string>();
   const auto& parts = field(mesh, "parts", "mesh.");
   if (!parts.is_array() || parts.empty()) throw Error(ms + ": mesh.parts must be a non-empty array");
+  check_glb_header(mesh_path);
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(mesh_path.string(), 0);
   if (!scene) throw Error(mesh_path.string() + ": cannot read the mesh: " + importer.GetErrorString());

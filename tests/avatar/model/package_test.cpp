@@ -2,6 +2,7 @@
 // name the file.
 #include "faceover/model/package.h"
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 
@@ -121,6 +122,45 @@ TEST(Package, ErrorsNameTheFileAtFault) {
   std::ofstream(d / "manifest.json") << "{";
   e = load_error(d);
   EXPECT_NE(e.find("manifest.json"), std::string::npos) << e;
+  std::filesystem::remove_all(d);
+}
+
+// Found by the mesh fuzz target (tests/fuzz/crashes/mesh/): assimp trusts the glb
+// header's total length, so 0xffffffff made it clear ~4 GiB and run for more than
+// 10 s; and a head.glb that is not a glTF binary at all went on to assimp's other
+// importers (OBJ, PLY, ...). The header is checked against the file first.
+TEST(Package, MeshWhoseGlbHeaderDisagreesWithTheFileIsRefusedNamingIt) {
+  const Head& h = testing::generic_head();
+  const auto d = fresh_dir("glb_header");
+  write_package(d, h, {});
+  const auto glb = d / "head.glb";
+  std::string bytes;
+  {
+    std::ifstream in(glb, std::ios::binary);
+    bytes.assign((std::istreambuf_iterator<char>(in)), {});
+  }
+  ASSERT_GT(bytes.size(), 20u);
+  auto write = [&](const std::string& b) { std::ofstream(glb, std::ios::binary | std::ios::trunc) << b; };
+  std::string huge = bytes;
+  huge.replace(8, 4, std::string(4, '\xff'));  // total length 0xffffffff
+  write(huge);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string e = load_error(d);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(2));
+  EXPECT_NE(e.find(glb.string()), std::string::npos) << e;
+  EXPECT_NE(e.find("length"), std::string::npos) << e;
+  std::string chunk = bytes;
+  chunk.replace(12, 4, std::string(4, '\xff'));  // the JSON chunk runs past the end
+  write(chunk);
+  e = load_error(d);
+  EXPECT_NE(e.find(glb.string()), std::string::npos) << e;
+  EXPECT_NE(e.find("chunk"), std::string::npos) << e;
+  write("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\n");  // an OBJ named head.glb
+  e = load_error(d);
+  EXPECT_NE(e.find(glb.string()), std::string::npos) << e;
+  EXPECT_NE(e.find("not a glTF 2.0 binary"), std::string::npos) << e;
+  write(bytes);
+  EXPECT_EQ(load_error(d), "");
   std::filesystem::remove_all(d);
 }
 
