@@ -77,6 +77,7 @@ std::shared_ptr<AvatarAsset> make_asset(std::string name, model::Head head, pupp
   for (const model::HeadPart& part : asset->head.parts) {
     asset->live_indices.push_back(
         render::simplify(part.mesh, kLiveTriangleFraction, kLiveMaxError_m, asset->name).indices);
+    asset->live_adjacency.push_back(render::triangle_adjacency(part.mesh.positions, asset->live_indices.back()));
     asset->triangles += part.mesh.indices.size() / 3;
     asset->live_triangles += asset->live_indices.back().size() / 3;
   }
@@ -107,6 +108,8 @@ struct AvatarLayer::State {
   std::unique_ptr<model::AvatarView> view;
   cv::Size target;
   int supersample = 0;
+  render::Antialiasing method = render::Antialiasing::Silhouette;
+  std::vector<std::vector<uint32_t>> band;  // per draw item, this tick's silhouette band
 
   void use(std::shared_ptr<const AvatarAsset> next) {
     view.reset();
@@ -121,11 +124,11 @@ struct AvatarLayer::State {
     view.reset();
     if (!renderer || size != target || ss != supersample) {
       renderer.reset();
-      // GL multisampling (ss x ss samples, capped at the driver's maximum) resolved on
-      // the GPU and a half target read back as half: no CPU filter, no float pass.
-      renderer = std::make_unique<render::Renderer>(
-          size.width, size.height,
-          render::TargetOptions{ss, render::Antialiasing::Multisample, render::Precision::Half});
+      // The colour once per pixel and the silhouette's coverage from ss x ss samples
+      // (capped at the driver's maximum), a half target read back as half: on llvmpipe
+      // a third of the cost of multisampling the whole draw (docs/performance.md).
+      renderer = std::make_unique<render::Renderer>(size.width, size.height,
+                                                    render::TargetOptions{ss, method, render::Precision::Half});
       target = size;
       supersample = ss;
     }
@@ -155,6 +158,14 @@ AvatarLayer::~AvatarLayer() {
 }
 
 bool AvatarLayer::ready() { return !thread_->busy(); }
+
+void AvatarLayer::set_antialiasing_method(render::Antialiasing method) {
+  thread_->run([s = state_.get(), method] {
+    s->method = method;
+    s->view.reset();
+    s->renderer.reset();
+  });
+}
 
 void AvatarLayer::set_asset(std::shared_ptr<const AvatarAsset> asset) {
   thread_->run([s = state_.get(), asset = std::move(asset)]() mutable { s->use(std::move(asset)); });
@@ -197,11 +208,24 @@ AvatarTile AvatarLayer::render(const anim::FapFrame& frame, const Settings& sett
     // The head is closed towards the camera: culling what faces away saves the
     // rasteriser a third of its work.
     std::vector<render::DrawItem> items = s->view->draw_items(model);
+    const render::Camera camera = crop(framing, covered).camera;
+    s->band.resize(items.size());
     for (size_t k = 0; k < items.size(); ++k) {
       items[k].cull_back_faces = settings.cull_back_faces;
-      if (k < s->asset->live_indices.size()) items[k].indices = &s->asset->live_indices[k];
+      items[k].blend = render::Blend::Opaque;  // skin, eyes and teeth are opaque
+      if (k >= s->asset->live_indices.size()) continue;
+      items[k].indices = &s->asset->live_indices[k];
+      // Culled, the outline is where front faces meet back faces or a border: the
+      // antialiasing counts samples along it only.
+      if (settings.cull_back_faces && settings.antialias > 1) {
+        s->band[k] = render::silhouette_band(items[k].mesh->positions, s->asset->live_indices[k],
+                                             s->asset->live_adjacency[k],
+                                             camera.projection * camera.view * items[k].model,
+                                             glm::ivec2(covered.width, covered.height));
+        items[k].coverage_indices = &s->band[k];
+      }
     }
-    tile.image = s->renderer->render_pixels(items, crop(framing, covered).camera, glm::vec4(0.0f), light);
+    tile.image = s->renderer->render_pixels(items, camera, glm::vec4(0.0f), light);
     tile.times.render_us = since_us(t1);
     const render::RenderTimes rt = s->renderer->last_times();
     tile.times.draw_us = rt.draw_us;
