@@ -56,8 +56,12 @@ glm::vec4 skin_colour(const Paint& paint, glm::vec3 p, bool ear, bool rim) {
     c = glm::mix(c, dark, 0.9f * gauss2(ax, y, 0.0085f, -0.0425f, 0.0030f, 0.0018f));
     // Lashes along the upper lid rim, pink lower rim.
     const float rho = eye_rho(x, y);
-    if (rim || rho < 1.25f) c = glm::mix(c, y > kEyeY ? lash : rosy, y > kEyeY ? 0.8f : 0.4f);
-    else if (rho < 1.6f && y > kEyeY) c = glm::mix(c, dark, 0.25f);
+    // Soft-edged and narrow: the paint is evaluated on positions interpolated over
+    // the lid's 2 mm triangles, so a hard or wide band showed their staircase, and a
+    // shutting lid stretched it over the whole eye.
+    const float rim_band = rim ? 1.0f : 1.0f - smoothstep(1.0f, 1.12f, rho);
+    c = glm::mix(c, y > kEyeY ? lash : rosy, (y > kEyeY ? 0.8f : 0.4f) * rim_band);
+    if (y > kEyeY) c = glm::mix(c, dark, 0.18f * gauss(rho - 1.45f, 0.18f));
   }
   // Short hair: above a hairline that runs from the forehead over the temples and
   // ears down to the nape.
