@@ -1,11 +1,14 @@
 // Per-tick deformation of the generic head.
 #include "faceover/puppet/deformer.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
+#include "faceover/render/renderer.h"
 #include "faceover/support/error.h"
 #include "puppet_fixtures.h"
 
@@ -31,6 +34,60 @@ class DeformerTest : public ::testing::TestWithParam<WeightMethod> {
  protected:
   Deformer make() const { return Deformer(testing::generic_head(), testing::weights(GetParam())); }
 };
+
+FacePose lids(const mpeg4::Fapu& fapu, double top, double bottom) {
+  anim::FapFileFrame f;
+  for (int n : {19, 20, 21, 22}) f.mask.set(static_cast<size_t>(n - 1));
+  f.value[19 - 1] = f.value[20 - 1] = top;     // close_t_l/r_eyelid: 3.1/3.2 down, IRISD
+  f.value[21 - 1] = f.value[22 - 1] = bottom;  // close_b_l/r_eyelid: 3.3/3.4 up
+  return pose_from_faps(f, fapu);
+}
+
+// Pixels of eyeball seen from the front in a close, unlit, non-antialiased render of
+// one eye (0.1 mm per pixel): the skin drawn white, both eyeballs red, nothing else.
+int visible_eyeball_pixels(render::Renderer& r, const model::Head& posed, const char* eye_fdp) {
+  const glm::vec3 c = testing::generic_head().fdps.at(eye_fdp).position;
+  std::vector<render::Mesh> meshes;
+  for (Part part : {Part::Skin, Part::LeftEye, Part::RightEye}) {
+    render::Mesh m = posed.part(part).mesh;
+    m.uvs.clear();
+    m.colours.assign(m.positions.size(), part == Part::Skin ? glm::vec4(1) : glm::vec4(1, 0, 0, 1));
+    meshes.push_back(std::move(m));
+  }
+  std::vector<render::DrawItem> items;
+  for (const auto& m : meshes) {
+    render::DrawItem it;
+    it.mesh = &m;
+    it.shading = render::Shading::Unlit;
+    items.push_back(it);
+  }
+  const auto cam = render::Camera::orthographic(c + glm::vec3(0, 0, 0.5f), c, {0, 1, 0}, 0.040f, 0.020f, 0.1f, 1.0f);
+  const ImageRGBA img = r.render(items, cam);
+  int red = 0;
+  for (int y = 0; y < img.height_px; ++y)
+    for (int x = 0; x < img.width_px; ++x) {
+      const float* p = img.at(x, y);
+      if (p[3] > 0.5f && p[0] > 0.5f && p[1] < 0.5f) ++red;
+    }
+  return red;
+}
+
+TEST_P(DeformerTest, AFullBlinkShutsTheLidsAcrossTheWholeEye) {
+  Deformer d = make();
+  render::Renderer r(400, 200);
+  const int open = visible_eyeball_pixels(r, d.deform(FacePose{}), "3.5");
+  ASSERT_GT(open, 2000) << "the open eye shows its eyeball";
+  // Half closed: less eyeball, but still some.
+  const int half = visible_eyeball_pixels(r, d.deform(lids(d.fapu(), 512, 0)), "3.5");
+  EXPECT_LT(half, 0.75 * open);
+  EXPECT_GT(half, 0.2 * open);
+  // IRISD is the neutral lid gap at the centre, so 1024 units of the top lid, or the
+  // top and the bottom lid together, shut the eye: no eyeball anywhere along it.
+  for (const auto& [top, bottom] : {std::pair{1024.0, 0.0}, std::pair{700.0, 324.0}, std::pair{1300.0, 200.0}})
+    for (const char* eye : {"3.5", "3.6"})
+      EXPECT_EQ(visible_eyeball_pixels(r, d.deform(lids(d.fapu(), top, bottom)), eye), 0)
+          << "eye " << eye << " with close_t " << top << ", close_b " << bottom;
+}
 
 TEST_P(DeformerTest, NeutralPoseGivesTheNeutralHead) {
   Deformer d = make();
@@ -63,6 +120,37 @@ TEST_P(DeformerTest, OpenJawMovesTheChinByTheFapuArithmeticAndLeavesTheForeheadS
   EXPECT_LT(lower[0].y - lower0[0].y, -0.5 * value * d.fapu().mns);
   EXPECT_NEAR(glm::distance(lower[0], lower[1]), glm::distance(lower0[0], lower0[1]), 1e-6f) << "rigid";
   EXPECT_LT(glm::distance(posed.part(Part::UpperTeeth).mesh.positions[0], neutral.part(Part::UpperTeeth).mesh.positions[0]), 1e-7f);
+}
+
+// The bend of the displacement down the front midline from the chin to the neck:
+// the largest second difference between neighbouring midline vertices (each row),
+// over the chin's displacement. A crease is a large one at a single row.
+float chin_to_throat_bend(const model::Head& neutral, const model::Head& posed) {
+  const auto& skin0 = neutral.part(Part::Skin).mesh.positions;
+  const auto& skin = posed.part(Part::Skin).mesh.positions;
+  const float chin_y = neutral.fdps.at("2.1").position.y;
+  std::vector<size_t> midline;
+  for (size_t v = 0; v < skin0.size(); ++v)
+    if (std::abs(skin0[v].x) < 1e-4f && skin0[v].z > 0.0f && skin0[v].y < chin_y + 0.010f && skin0[v].y > chin_y - 0.060f)
+      midline.push_back(v);
+  std::sort(midline.begin(), midline.end(), [&](size_t a, size_t b) { return skin0[a].y > skin0[b].y; });
+  EXPECT_GT(midline.size(), 8u);
+  const size_t chin_v = static_cast<size_t>(neutral.fdps.at("2.1").vertex);
+  const float chin_d = glm::length(skin[chin_v] - skin0[chin_v]);
+  float worst = 0;
+  for (size_t i = 1; i + 1 < midline.size(); ++i) {
+    auto d = [&](size_t k) { return skin[midline[k]] - skin0[midline[k]]; };
+    worst = std::max(worst, glm::length(d(i + 1) - 2.0f * d(i) + d(i - 1)));
+  }
+  return worst / chin_d;
+}
+
+TEST_P(DeformerTest, AnOpeningJawBendsTheSkinUnderTheChinWithoutACrease) {
+  Deformer d = make();
+  const model::Head& posed = d.deform(open_jaw(d.fapu(), 1000));
+  const float bend = chin_to_throat_bend(testing::generic_head(), posed);
+  std::printf("chin-to-throat bend: %.3f of the chin's displacement\n", bend);
+  EXPECT_LT(bend, 0.15f);
 }
 
 TEST_P(DeformerTest, OpeningTheJawOpensTheLipsWithoutAWeb) {
