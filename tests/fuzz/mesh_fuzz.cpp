@@ -4,17 +4,10 @@
 // assimp's glTF 2.0 reader and load_package's walk over the meshes, counts, normals,
 // texture coordinates and faces, and, for a mesh that matches, on to the texture and
 // the FDP map. (The package target fuzzes the manifest; this one the mesh bytes.)
-#include <unistd.h>
-
-#include <filesystem>
-#include <fstream>
-
 #include <nlohmann/json.hpp>
 
-#include "faceover/model/head.h"
-#include "faceover/model/package.h"
 #include "faceover/model/texture.h"
-#include "fuzz_target.h"
+#include "package_input.h"
 
 namespace {
 // Built once (the generic head takes seconds, more under ASan): in LLVMFuzzerInitialize,
@@ -22,8 +15,7 @@ namespace {
 // replay ctest builds it on its first input.
 const std::filesystem::path& package_dir() {
   static const std::filesystem::path dir = [] {
-    auto d = std::filesystem::temp_directory_path() / ("faceover_fuzz_mesh_" + std::to_string(::getpid()));
-    faceover::model::write_package(d, faceover::model::generate_generic_head(), {});
+    auto d = faceover::fuzz::write_generic_package("mesh");
     faceover::model::write_exr(d / "tiny.exr", faceover::ImageRGBA(2, 2, 0.5f, 0.4f, 0.3f, 1.0f), "lin_rec709");
     nlohmann::json m;
     {
@@ -47,10 +39,5 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::filesystem::path& dir = package_dir();
-  {
-    std::ofstream out(dir / "head.glb", std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
-  }
-  return faceover::fuzz::expect_only_faceover_errors([&] { (void)faceover::model::load_package(dir); });
+  return faceover::fuzz::load_package_with(package_dir(), "head.glb", data, size);
 }
