@@ -5,7 +5,7 @@
 # binary (the whole build is then instrumented with -fsanitize=fuzzer-no-link,address,undefined).
 option(FACEOVER_FUZZ "Build the libFuzzer binaries (clang only)" OFF)
 
-# name | gtest case | libraries
+# name | gtest case | libraries (one or more, "|"-separated)
 set(_fuzz_targets
   "fap|Fap|faceover::anim"
   "markup|Markup|faceover::model"
@@ -14,14 +14,14 @@ set(_fuzz_targets
   "timecode|Timecode|faceover::support"
   "track_csv|TrackCsv|faceover::anim"
   "profile|ActorProfile|faceover::tracker"
-  "package|AvatarPackage|faceover::model"
-  "mesh|AvatarMesh|faceover::model"
+  "package|AvatarPackage|faceover::model|faceover::mpeg4"
+  "mesh|AvatarMesh|faceover::model|faceover::mpeg4"
   "param|ParamValue|faceover_plugin_core")
 foreach(entry ${_fuzz_targets})
   string(REPLACE "|" ";" parts "${entry}")
   list(GET parts 0 name)
   list(GET parts 1 case)
-  list(GET parts 2 libs)
+  list(SUBLIST parts 2 -1 libs)
   faceover_test(fuzz_replay_${name} SOURCES fuzz_replay.cpp ${name}_fuzz.cpp LIBS ${libs} faceover::support)
   target_compile_definitions(fuzz_replay_${name} PRIVATE FUZZ_NAME=${case} FUZZ_NAME_STRING="${name}")
   if(FACEOVER_FUZZ)

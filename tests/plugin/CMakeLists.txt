@@ -72,3 +72,9 @@ add_test(NAME Soak.FileCamera10000Ticks
 # RUN_SERIAL: it is paced, and a machine shared with the other tests cannot keep 50 fps
 # with the avatar (in a -j2 run here it ran past 600 s; alone 205 s).
 set_tests_properties(Soak.FileCamera10000Ticks PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE FIXTURES_REQUIRED test_footage)
+# The GigE soak runs alone: beside another GigE camera (which shares GVCP port 3956 and
+# steals packets) scripts/soak refuses to start.
+add_test(NAME Soak.GigeRefusesToStartBesideAnotherCamera
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/soak_refuses_beside_camera.sh ${PROJECT_SOURCE_DIR}/scripts/soak
+    $<TARGET_FILE:vshost> $<TARGET_FILE:faceover_plugin>)
+set_tests_properties(Soak.GigeRefusesToStartBesideAnotherCamera PROPERTIES TIMEOUT 180 RESOURCE_LOCK gvcp_discovery_port)

@@ -35,37 +35,33 @@ glm::vec3 read_vec(const nlohmann::json& j, const std::string& where) {
 // assimp (5.2) trusts a glb header's total and chunk lengths (0xffffffff made it clear
 // ~4 GiB), and hands a file that is not glTF to its other importers; so the header is
 // checked against the file first (glTF 2.0 spec, "GLB File Format Specification").
-void check_glb_header(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw Error(p.string() + ": missing or unreadable");
-  const auto size = std::filesystem::file_size(p);
-  unsigned char h[20] = {};
-  in.read(reinterpret_cast<char*>(h), sizeof h);
+void check_glb_header(const std::string& bytes, const std::filesystem::path& p) {
+  const uint64_t size = bytes.size();
+  const auto* h = reinterpret_cast<const unsigned char*>(bytes.data());
   auto u32 = [&](int at) {
     return static_cast<uint32_t>(h[at]) | static_cast<uint32_t>(h[at + 1]) << 8 | static_cast<uint32_t>(h[at + 2]) << 16 |
            static_cast<uint32_t>(h[at + 3]) << 24;
   };
-  if (in.gcount() != sizeof h || std::string(reinterpret_cast<char*>(h), 4) != "glTF")
+  if (size < 20 || bytes.compare(0, 4, "glTF") != 0)
     throw Error(p.string() + ": not a glTF 2.0 binary (no \"glTF\" header)");
   if (u32(4) != 2) throw Error(p.string() + ": glTF binary version " + std::to_string(u32(4)) + ", this build reads 2");
   if (u32(8) != size)
     throw Error(p.string() + ": the glTF header's length " + std::to_string(u32(8)) + " is not the file's " +
                 std::to_string(size) + " bytes (cut or damaged)");
-  if (std::string(reinterpret_cast<char*>(h) + 16, 4) != "JSON" || u32(12) > size - 20)
+  if (bytes.compare(16, 4, "JSON") != 0 || u32(12) > size - 20)
     throw Error(p.string() + ": the first glTF chunk is not JSON within the file (damaged)");
 }
 
-std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw Error(p.string() + ": missing or unreadable");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+std::string read_bytes(const PackageFiles& files, const std::filesystem::path& p) {
+  std::optional<std::string> bytes = files.read(p);
+  if (!bytes) throw Error(p.string() + ": missing or unreadable");
+  return std::move(*bytes);
 }
 
-nlohmann::json read_json(const std::filesystem::path& p) {
+nlohmann::json read_json(const PackageFiles& files, const std::filesystem::path& p) {
+  const std::string text = read_bytes(files, p);
   try {
-    return nlohmann::json::parse(read_text(p));
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     throw Error(p.string() + ": not valid JSON: " + e.what());
   }
@@ -172,10 +168,28 @@ void write_package(const std::filesystem::path& dir, const Head& head, const Pac
   write_file_atomic(dir / kManifest, m.dump(2) + "\n");
 }
 
+PackageFiles PackageFiles::disk() {
+  PackageFiles f;
+  f.read = [](const std::filesystem::path& p) -> std::optional<std::string> {
+    std::ifstream in(p, std::ios::binary);
+    if (!in) return std::nullopt;
+    std::stringstream ss;
+    ss << in.rdbuf();
+    if (in.bad()) return std::nullopt;
+    return ss.str();
+  };
+  f.exists = [](const std::filesystem::path& p) { return std::filesystem::exists(p); };
+  return f;
+}
+
 AvatarPackage load_package(const std::filesystem::path& dir) {
-  const auto mpath = dir / kManifest;
   if (!std::filesystem::is_directory(dir)) throw Error(dir.string() + ": not a folder (an avatar package is a folder)");
-  const nlohmann::json m = read_json(mpath);
+  return load_package(dir, PackageFiles::disk());
+}
+
+AvatarPackage load_package(const std::filesystem::path& dir, const PackageFiles& files) {
+  const auto mpath = dir / kManifest;
+  const nlohmann::json m = read_json(files, mpath);
   const std::string ms = mpath.string();
   auto field = [&](const nlohmann::json& j, const char* key, const std::string& where) -> const nlohmann::json& {
     if (!j.is_object() || !j.contains(key)) throw Error(ms + ": missing field " + where + key);
@@ -191,7 +205,7 @@ AvatarPackage load_package(const std::filesystem::path& dir) {
   pkg.info.texture_colour_space = field(tex, "colour_space", "texture.").get<std::string>();
   if (m.contains("puppetry") && m["puppetry"].is_string()) {
     pkg.info.puppetry_file = m["puppetry"].get<std::string>();
-    if (!std::filesystem::exists(dir / *pkg.info.puppetry_file))
+    if (!files.exists(dir / *pkg.info.puppetry_file))
       throw Error(ms + ": puppetry names " + *pkg.info.puppetry_file + ", which is not in the package");
   }
 
@@ -199,9 +213,12 @@ AvatarPackage load_package(const std::filesystem::path& dir) {
   const auto mesh_path = dir / field(mesh, "file", "mesh.").get<std::string>();
   const auto& parts = field(mesh, "parts", "mesh.");
   if (!parts.is_array() || parts.empty()) throw Error(ms + ": mesh.parts must be a non-empty array");
-  check_glb_header(mesh_path);
+  const std::string glb = read_bytes(files, mesh_path);
+  check_glb_header(glb, mesh_path);
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(mesh_path.string(), 0);
+  // From memory, with the format named: assimp neither guesses the importer from the
+  // bytes nor opens any other file (a glb is self-contained).
+  const aiScene* scene = importer.ReadFileFromMemory(glb.data(), glb.size(), 0, "glb");
   if (!scene) throw Error(mesh_path.string() + ": cannot read the mesh: " + importer.GetErrorString());
   if (scene->mNumMeshes != parts.size())
     throw Error(mesh_path.string() + ": has " + std::to_string(scene->mNumMeshes) + " meshes, the manifest lists " +
@@ -238,7 +255,7 @@ AvatarPackage load_package(const std::filesystem::path& dir) {
   }
   // Texture.
   const auto tex_path = dir / field(tex, "file", "texture.").get<std::string>();
-  head.texture = read_exr(tex_path);
+  head.texture = read_exr_bytes(read_bytes(files, tex_path), tex_path.string());
   // Neck ring and unwrap.
   const auto& ring = field(m, "neck_ring", "");
   if (!ring.is_array() || ring.size() != 4) throw Error(ms + ": neck_ring must hold 4 points");
@@ -248,7 +265,7 @@ AvatarPackage load_package(const std::filesystem::path& dir) {
   head.y_max = field(unwrap, "y_max", "unwrap.").get<float>();
   // FDP map.
   const auto fpath = dir / field(m, "fdp_map", "").get<std::string>();
-  const nlohmann::json fj = read_json(fpath);
+  const nlohmann::json fj = read_json(files, fpath);
   const std::string fs = fpath.string();
   if (!fj.is_object() || fj.value("format", std::string()) != "faceover-fdp-map")
     throw Error(fs + ": format must be \"faceover-fdp-map\"");
@@ -268,7 +285,7 @@ AvatarPackage load_package(const std::filesystem::path& dir) {
   // Skin regions (optional: packages from before the labels have none).
   if (m.contains("skin_regions") && m["skin_regions"].is_string()) {
     const auto rpath = dir / m["skin_regions"].get<std::string>();
-    const nlohmann::json rj = read_json(rpath);
+    const nlohmann::json rj = read_json(files, rpath);
     const std::string rs = rpath.string();
     if (!rj.is_object() || rj.value("format", std::string()) != "faceover-skin-regions")
       throw Error(rs + ": format must be \"faceover-skin-regions\"");

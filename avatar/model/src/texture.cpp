@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 
 #include <ImfArray.h>
 #include <ImfChannelList.h>
 #include <ImfHeader.h>
+#include <ImfIO.h>
 #include <ImfRgbaFile.h>
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
@@ -179,34 +181,79 @@ void write_exr(const std::filesystem::path& path, const ImageRGBA& image, const 
   });
 }
 
+namespace {
+
+// An EXR held in memory, for Imf::RgbaInputFile (OpenEXR's documented way to read from
+// anything but a file: an Imf::IStream).
+class MemoryIStream final : public Imf::IStream {
+ public:
+  MemoryIStream(const std::string& bytes, const std::string& name) : Imf::IStream(name.c_str()), bytes_(bytes) {}
+  bool isMemoryMapped() const override { return false; }
+  bool read(char c[], int n) override {
+    if (n < 0 || static_cast<uint64_t>(n) > bytes_.size() - pos_) throw std::runtime_error("unexpected end of file");
+    std::memcpy(c, bytes_.data() + pos_, static_cast<size_t>(n));
+    pos_ += static_cast<uint64_t>(n);
+    return pos_ < bytes_.size();
+  }
+  uint64_t tellg() override { return pos_; }
+  void seekg(uint64_t pos) override {
+    if (pos > bytes_.size()) throw std::runtime_error("seek past the end of file");
+    pos_ = pos;
+  }
+  void clear() override {}
+
+ private:
+  const std::string& bytes_;
+  uint64_t pos_ = 0;
+};
+
+ImageRGBA read_rgba(Imf::RgbaInputFile& file, std::string* colour_space, std::optional<uint32_t>* timecode_bcd) {
+  const Imath::Box2i dw = file.dataWindow();
+  const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
+  std::vector<Imf::Rgba> px(static_cast<size_t>(w) * h);
+  file.setFrameBuffer(px.data() - dw.min.x - static_cast<ptrdiff_t>(dw.min.y) * w, 1, static_cast<size_t>(w));
+  file.readPixels(dw.min.y, dw.max.y);
+  if (colour_space) {
+    const auto* a = file.header().findTypedAttribute<Imf::StringAttribute>("faceover/colourSpace");
+    *colour_space = a ? a->value() : std::string();
+  }
+  if (timecode_bcd) {
+    const auto* tc = file.header().findTypedAttribute<Imf::TimeCodeAttribute>("timeCode");
+    *timecode_bcd = tc ? std::optional<uint32_t>(tc->value().timeAndFlags(Imf::TimeCode::TV60_PACKING)) : std::nullopt;
+  }
+  ImageRGBA img(w, h);
+  for (size_t i = 0; i < px.size(); ++i) {
+    img.pixels[i * 4] = px[i].r;
+    img.pixels[i * 4 + 1] = px[i].g;
+    img.pixels[i * 4 + 2] = px[i].b;
+    img.pixels[i * 4 + 3] = px[i].a;
+  }
+  return img;
+}
+
+}  // namespace
+
 ImageRGBA read_exr(const std::filesystem::path& path, std::string* colour_space, std::optional<uint32_t>* timecode_bcd) {
   try {
     Imf::RgbaInputFile file(path.string().c_str());
-    const Imath::Box2i dw = file.dataWindow();
-    const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
-    std::vector<Imf::Rgba> px(static_cast<size_t>(w) * h);
-    file.setFrameBuffer(px.data() - dw.min.x - static_cast<ptrdiff_t>(dw.min.y) * w, 1, static_cast<size_t>(w));
-    file.readPixels(dw.min.y, dw.max.y);
-    if (colour_space) {
-      const auto* a = file.header().findTypedAttribute<Imf::StringAttribute>("faceover/colourSpace");
-      *colour_space = a ? a->value() : std::string();
-    }
-    if (timecode_bcd) {
-      const auto* tc = file.header().findTypedAttribute<Imf::TimeCodeAttribute>("timeCode");
-      *timecode_bcd = tc ? std::optional<uint32_t>(tc->value().timeAndFlags(Imf::TimeCode::TV60_PACKING)) : std::nullopt;
-    }
-    ImageRGBA img(w, h);
-    for (size_t i = 0; i < px.size(); ++i) {
-      img.pixels[i * 4] = px[i].r;
-      img.pixels[i * 4 + 1] = px[i].g;
-      img.pixels[i * 4 + 2] = px[i].b;
-      img.pixels[i * 4 + 3] = px[i].a;
-    }
-    return img;
+    return read_rgba(file, colour_space, timecode_bcd);
   } catch (const Error&) {
     throw;
   } catch (const std::exception& e) {
     throw Error(path.string() + ": cannot read the EXR texture: " + e.what());
+  }
+}
+
+ImageRGBA read_exr_bytes(const std::string& bytes, const std::string& name, std::string* colour_space,
+                         std::optional<uint32_t>* timecode_bcd) {
+  try {
+    MemoryIStream in(bytes, name);
+    Imf::RgbaInputFile file(in);
+    return read_rgba(file, colour_space, timecode_bcd);
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error(name + ": cannot read the EXR texture: " + e.what());
   }
 }
 

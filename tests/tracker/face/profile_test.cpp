@@ -3,6 +3,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
+#include <optional>
+#include <vector>
 
 #include <unistd.h>
 
@@ -107,6 +110,44 @@ TEST(ActorProfile, ErrorsNameTheFileAndTheField) {
         R"({"format": "faceover.actor_profile", "version": 2, "templates": {"left": "ok.left_eye.png", "right": "ok.right_eye.png", "eye_separation_px": "forty"}})");
   EXPECT_NE(error_of(dir / "bad_type.json").find("wrong type"), std::string::npos);
   fs::remove_all(dir);
+}
+
+// parse() is load() without the disk: the same JSON and PNG bytes served from memory give
+// the same profile, the PNGs are asked for at the folder of the path given, and a PNG the
+// reader cannot give is the same error that names it.
+TEST(ActorProfile, ParseFromMemoryMatchesLoadAndAsksTheReaderForThePngs) {
+  const fs::path dir = temp_dir("parse");
+  const ActorProfile p = sample_profile();
+  p.save(dir / "actor.json");
+  auto slurp = [](const fs::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  std::map<fs::path, std::string> files;
+  for (const auto& e : fs::directory_iterator(dir)) files["/in/memory" / e.path().filename()] = slurp(e.path());
+  fs::remove_all(dir);  // nothing on disk from here on
+  std::vector<fs::path> asked;
+  const auto reader = [&](const fs::path& f) -> std::optional<std::string> {
+    asked.push_back(f);
+    const auto it = files.find(f);
+    if (it == files.end()) return std::nullopt;
+    return it->second;
+  };
+  const ActorProfile q = ActorProfile::parse(files.at("/in/memory/actor.json"), "/in/memory/actor.json", reader);
+  EXPECT_EQ(cv::norm(p.templates.left, q.templates.left, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(p.templates.right, q.templates.right, cv::NORM_INF), 0.0);
+  EXPECT_DOUBLE_EQ(q.neutral.bridge_of_nose_px.y, 150.25);
+  ASSERT_EQ(asked.size(), 2u);
+  EXPECT_EQ(asked[0].parent_path(), fs::path("/in/memory"));
+  files.erase(asked[0]);
+  try {
+    (void)ActorProfile::parse(files.at("/in/memory/actor.json"), "/in/memory/actor.json", reader);
+    ADD_FAILURE() << "a PNG the reader cannot give must be refused";
+  } catch (const faceover::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot read eye template " + asked[0].string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/in/memory/actor.json"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)ActorProfile::parse("{ not json", "x.json", reader), faceover::Error);
 }
 
 TEST(ActorProfile, OtherVersionsAreRefusedWithTheReason) {

@@ -37,26 +37,37 @@ T get(const json& j, const char* key, const fs::path& p, const std::string& wher
   }
 }
 
-cv::Mat read_png(const fs::path& p, const fs::path& profile) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) fail(profile, "cannot read eye template " + p.string());
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  const std::string bytes = ss.str();
+cv::Mat read_png(const fs::path& p, const fs::path& profile, const ActorProfile::ReadFile& read_file) {
+  const std::optional<std::string> read = read_file(p);
+  if (!read) fail(profile, "cannot read eye template " + p.string());
+  const std::string& bytes = *read;
   cv::Mat img = cv::imdecode(cv::Mat(1, int(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data())),
                              cv::IMREAD_GRAYSCALE);
   if (img.empty()) fail(profile, "eye template " + p.string() + " is not a readable image");
   return img;
 }
 
+std::optional<std::string> read_disk_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) return std::nullopt;
+  return ss.str();
+}
+
 }  // namespace
 
 ActorProfile ActorProfile::load(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) fail(path, "cannot open for reading");
+  const std::optional<std::string> text = read_disk_file(path);
+  if (!text) fail(path, "cannot open for reading");
+  return parse(*text, path, read_disk_file);
+}
+
+ActorProfile ActorProfile::parse(std::string_view text, const fs::path& path, const ReadFile& read_file) {
   json j;
   try {
-    in >> j;
+    j = json::parse(text);
   } catch (const json::exception& e) {
     fail(path, std::string("not valid JSON (") + e.what() + ")");
   }
@@ -70,8 +81,8 @@ ActorProfile ActorProfile::load(const fs::path& path) {
   ActorProfile p;
   const json& t = j.contains("templates") ? j["templates"] : json();
   const fs::path dir = path.parent_path();
-  p.templates.left = read_png(dir / get<std::string>(t, "left", path, "templates."), path);
-  p.templates.right = read_png(dir / get<std::string>(t, "right", path, "templates."), path);
+  p.templates.left = read_png(dir / get<std::string>(t, "left", path, "templates."), path, read_file);
+  p.templates.right = read_png(dir / get<std::string>(t, "right", path, "templates."), path, read_file);
   p.templates.eye_separation_px = get<double>(t, "eye_separation_px", path, "templates.");
   if (!p.templates.valid()) fail(path, "field 'templates.eye_separation_px' must be > 0");
 
@@ -94,7 +105,7 @@ ActorProfile ActorProfile::load(const fs::path& path) {
   }
   if (j.contains("point_pose")) {
     const json& pp = j["point_pose"];
-    p.nose_template = read_png(dir / get<std::string>(pp, "nose_template", path, "point_pose."), path);
+    p.nose_template = read_png(dir / get<std::string>(pp, "nose_template", path, "point_pose."), path, read_file);
     auto pt = [&](const char* key) {
       const auto v = get<std::vector<double>>(pp, key, path, "point_pose.");
       if (v.size() != 2) fail(path, std::string("field 'point_pose.") + key + "' must be [x, y]");

@@ -29,6 +29,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -52,8 +53,21 @@ struct AvatarPackage {
 /// files are replaced).
 void write_package(const std::filesystem::path& dir, const Head& head, const PackageInfo& info);
 
+/// Where load_package reads a package's files from: the folder on disk (disk()), or
+/// bytes held in memory (the fuzz targets, tests/fuzz/package_input.h).
+struct PackageFiles {
+  /// The bytes of the file at a path under the package folder; nullopt when it cannot be read.
+  std::function<std::optional<std::string>(const std::filesystem::path&)> read;
+  /// Whether such a file is there (the puppetry file is checked, not read).
+  std::function<bool(const std::filesystem::path&)> exists;
+  static PackageFiles disk();
+};
+
 /// Loads and validates a package: manifest fields, mesh part counts against the
 /// manifest, texture, FDP map (all 84 FDPs, vertices in range).
 AvatarPackage load_package(const std::filesystem::path& dir);
+/// The same checks on files given by `files` (paths are `dir` / the manifest's names;
+/// `dir` also names them in errors): load_package(dir) is this with PackageFiles::disk().
+AvatarPackage load_package(const std::filesystem::path& dir, const PackageFiles& files);
 
 }  // namespace faceover::model

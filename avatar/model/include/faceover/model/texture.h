@@ -69,5 +69,8 @@ void write_exr(const std::filesystem::path& path, const ImageRGBA& image, const 
                const std::optional<Timecode>& timecode = std::nullopt);
 ImageRGBA read_exr(const std::filesystem::path& path, std::string* colour_space = nullptr,
                    std::optional<uint32_t>* timecode_bcd = nullptr);
+/// read_exr of an EXR file's bytes held in memory; `name` is the file the errors name.
+ImageRGBA read_exr_bytes(const std::string& bytes, const std::string& name, std::string* colour_space = nullptr,
+                         std::optional<uint32_t>* timecode_bcd = nullptr);
 
 }  // namespace faceover::model

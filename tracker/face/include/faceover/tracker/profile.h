@@ -22,7 +22,10 @@
 
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <optional>
+#include <string>
+#include <string_view>
 
 #include "faceover/tracker/eyes.h"
 #include "faceover/tracker/pose.h"
@@ -81,8 +84,15 @@ struct ActorProfile {
   /// ("{}" or empty when none); save() writes them back unchanged.
   std::string unknown_keys_json;
 
+  /// The bytes of the file at a path, or nullopt when it cannot be read.
+  using ReadFile = std::function<std::optional<std::string>(const std::filesystem::path&)>;
   /// Reads `path` and the PNGs it names (relative to its folder).
   static ActorProfile load(const std::filesystem::path& path);
+  /// load() without the disk: `text` is the JSON of a profile at `path` (which names it
+  /// in errors and is the folder its PNGs are relative to), and `read_file` gives those
+  /// PNGs' bytes. load() is this with the file's text and a disk reader; the fuzz target
+  /// (tests/fuzz/profile_fuzz.cpp) gives it bytes from memory.
+  static ActorProfile parse(std::string_view text, const std::filesystem::path& path, const ReadFile& read_file);
   /// Writes `path` and the two PNGs beside it.
   void save(const std::filesystem::path& path) const;
 };
