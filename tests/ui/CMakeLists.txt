@@ -54,3 +54,5 @@ target_link_libraries(studio_overrides_page_test PRIVATE faceover::abi)
 studio_qtest(studio_monitor_page_test NAME StudioMonitor SOURCES monitor_page_test.cpp
   FUNCTIONS monitorFollowsTheCameraAndMovesTheAvatar previewMouthOpensOnHandMarkedOpenFrames
   FIXTURES studio_photos)
+studio_qtest(studio_tracking_session_test NAME StudioTrackingSession SOURCES tracking_session_test.cpp
+  FUNCTIONS templateMovedAndMovedBackIsTheColdStartsTemplate)

@@ -248,12 +248,19 @@ void TrackingSession::open(const QString& spec, bool pace) {
       }
       const faceover::tracker::Observation obs = w->tracker->track(frame->bgr, frame->timestamp_ns);
       w->tracked_since_build = true;
-      if (obs.found && (obs.cold_started || w->neutral_frame.empty())) {
-        // The frame the templates were cut from (or, with a loaded profile, the first
-        // tracked one): where the operator moves the templates.
+      // Where the operator moves the templates: the frame the cold start cut them from, at
+      // the irises it cut them at (so a move of 0 recuts the same templates), or, with a
+      // loaded profile, the first tracked frame's irises — never the reported centres, which
+      // sit eye_opening_offset_per_es below the irises. The frame is kept through the
+      // tracker restarts the edits cause, so both eyes are always cut from one frame.
+      if (obs.templates_cut && w->tracker->template_centres()) {
         w->neutral_frame = frame->bgr.clone();
-        w->neutral_left = obs.left_eye_px;
-        w->neutral_right = obs.right_eye_px;
+        w->neutral_left = w->tracker->template_centres()->left_px;
+        w->neutral_right = w->tracker->template_centres()->right_px;
+      } else if (obs.found && w->neutral_frame.empty()) {
+        w->neutral_frame = frame->bgr.clone();
+        w->neutral_left = obs.left_iris_px;
+        w->neutral_right = obs.right_iris_px;
       }
       cv::Mat fb = frame->bgr.clone();
       w->tracker->draw_feedback(fb, obs);
@@ -356,9 +363,8 @@ void TrackingSession::move_template(bool left_eye, QPointF delta) {
     }
     cv::Point2d& eye = left_eye ? w.neutral_left : w.neutral_right;
     const cv::Point2d moved = eye + cv::Point2d(delta.x(), delta.y());
-    const auto t = faceover::tracker::cut_eye_templates(
-        w.neutral_frame, left_eye ? moved : w.neutral_left, left_eye ? w.neutral_right : moved, w.config.canonical_es_px,
-        w.config.template_width_per_es, w.config.template_height_per_es);
+    const auto t = faceover::tracker::cut_actor_templates(w.neutral_frame, left_eye ? moved : w.neutral_left,
+                                                          left_eye ? w.neutral_right : moved, w.config);
     if (!t.valid()) {
       w.note = "the template would leave the frame";
       return;

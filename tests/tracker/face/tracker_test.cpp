@@ -245,6 +245,71 @@ TEST(FaceTrackerInput, LosingTheFaceAfterTrackingIsLostNotACrash) {
   EXPECT_NEAR(back.left_eye_px.x, face.left_eye().x, 1.5);
 }
 
+// One cut for the templates (cut_actor_templates), at the irises: recutting on the cold
+// start's frame at FaceTracker::template_centres() gives exactly the cold start's
+// templates, and the Observation's iris centres are the reported ones without the
+// eye-opening offset. The studio's template move recuts there (ui/src/tracking_session.cpp);
+// the reported centres would shift the template ~1 px down.
+TEST(TemplateCut, RecutAtTheColdStartsIrisesIsTheSameTemplatesTheReportedCentreIsNot) {
+  cv::VideoCapture cap(footage());
+  ASSERT_TRUE(cap.isOpened()) << "cannot read " << footage() << " (run scripts/fetch-test-data)";
+  FaceTracker tracker;
+  cv::Mat frame;
+  Observation o;
+  for (int i = 0; i < 25 && cap.read(frame); ++i) {
+    o = tracker.track(frame, 0);
+    if (o.templates_cut) break;
+  }
+  ASSERT_TRUE(o.templates_cut);
+  ASSERT_TRUE(o.found);
+  ASSERT_TRUE(tracker.template_centres().has_value());
+  const IrisPair c = *tracker.template_centres();
+  const EyeTemplates original = tracker.profile().templates;
+  const EyeTemplates recut = cut_actor_templates(frame, c.left_px, c.right_px, tracker.config());
+  ASSERT_TRUE(recut.valid());
+  EXPECT_EQ(cv::norm(recut.left, original.left, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(recut.right, original.right, cv::NORM_INF), 0.0);
+  EXPECT_EQ(recut.eye_separation_px, original.eye_separation_px);
+  // The tracked irises are where the cold start cut (per-frame refinement moves them < 1 px).
+  EXPECT_LT(cv::norm(o.left_iris_px - c.left_px), 1.0);
+  EXPECT_LT(cv::norm(o.right_iris_px - c.right_px), 1.0);
+  // Reported = iris + offset × ES, perpendicular to the eye line (down).
+  const cv::Point2d d = o.left_iris_px - o.right_iris_px;
+  const cv::Point2d down(-d.y, d.x);
+  const double k = tracker.config().eye_opening_offset_per_es;
+  ASSERT_GT(k, 0);
+  EXPECT_NEAR(cv::norm(o.left_eye_px - (o.left_iris_px + down * k)), 0, 1e-9);
+  EXPECT_NEAR(cv::norm(o.right_eye_px - (o.right_iris_px + down * k)), 0, 1e-9);
+  // What the studio used to do: cut at the reported centres. It is a different template.
+  const EyeTemplates at_reported = cut_actor_templates(frame, o.left_eye_px, o.right_eye_px, tracker.config());
+  ASSERT_TRUE(at_reported.valid());
+  EXPECT_GT(cv::norm(at_reported.left, original.left, cv::NORM_L1) / double(original.left.total()), 1.0);
+}
+
+// A profile's tracker has no cold-start cut; its irises still come without the offset.
+TEST(TemplateCut, AProfilesTrackerHasNoCutCentresAndReportsItsIrises) {
+  testing::DrawnFace face;
+  const cv::Mat img = face.draw();
+  ActorProfile p;
+  p.templates = cut_actor_templates(img, face.left_eye(), face.right_eye(), TrackerConfig{});
+  ASSERT_TRUE(p.templates.valid());
+  TrackerConfig no_offset;
+  no_offset.eye_opening_offset_per_es = 0;
+  FaceTracker tracker({}, p);
+  const Observation o = tracker.track(img, 0);
+  const Observation iris = FaceTracker(no_offset, p).track(img, 0);
+  ASSERT_TRUE(o.found);
+  ASSERT_TRUE(iris.found);
+  EXPECT_FALSE(o.templates_cut);
+  EXPECT_FALSE(tracker.template_centres().has_value());
+  EXPECT_NEAR(o.left_iris_px.x, face.left_eye().x, 1.5);
+  EXPECT_NEAR(o.left_iris_px.y, face.left_eye().y, 1.5);
+  EXPECT_DOUBLE_EQ(o.left_iris_px.x, iris.left_eye_px.x);
+  EXPECT_DOUBLE_EQ(o.left_iris_px.y, iris.left_eye_px.y);
+  EXPECT_DOUBLE_EQ(o.right_iris_px.y, iris.right_eye_px.y);
+  EXPECT_GT(o.left_eye_px.y, o.left_iris_px.y + 0.5);  // reported: ~0.02 ES below
+}
+
 // The reported eye centre is the tracked iris moved eye_opening_offset_per_es down,
 // perpendicular to the eye line (issue 12: the reference's eye centre, the eye opening's,
 // lies below the iris). Everything measured from the eyes keeps the iris: the bridge of

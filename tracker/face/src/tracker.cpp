@@ -28,6 +28,12 @@ cv::Rect around(cv::Point2d a, cv::Point2d b, double half_w, double half_h) {
 
 }  // namespace
 
+EyeTemplates cut_actor_templates(const cv::Mat& bgr, cv::Point2d left_iris_px, cv::Point2d right_iris_px,
+                                 const TrackerConfig& config) {
+  return cut_eye_templates(bgr, left_iris_px, right_iris_px, config.canonical_es_px, config.template_width_per_es,
+                           config.template_height_per_es);
+}
+
 double fused_yaw_rad(double paper_yaw_rad, double points_yaw_rad, const TrackerConfig& c) {
   const double w = std::clamp(c.fused_paper_weight, 0.0, 1.0);
   const double paper = c.fused_paper_yaw_gain > 0 ? paper_yaw_rad / c.fused_paper_yaw_gain : 0.0;
@@ -139,10 +145,11 @@ bool FaceTracker::cold_start(const cv::Mat& bgr, Observation& obs) {
   obs.cold_started = true;
   const auto face = cascades_->detect(bgr, {}, config_.eye_centres == EyeCentres::Gradient);
   if (face) {
-    EyeTemplates t = cut_eye_templates(bgr, face->left_eye_px, face->right_eye_px, config_.canonical_es_px,
-                                       config_.template_width_per_es, config_.template_height_per_es);
+    EyeTemplates t = cut_actor_templates(bgr, face->left_eye_px, face->right_eye_px, config_);
     if (t.valid()) {
       templates_ = t;
+      template_centres_ = IrisPair{face->left_eye_px, face->right_eye_px};
+      obs.templates_cut = true;
       have_last_ = true;
       last_left_ = face->left_eye_px;
       last_right_ = face->right_eye_px;
@@ -407,6 +414,8 @@ Observation FaceTracker::track(const cv::Mat& bgr, uint64_t timestamp_ns) {
       last_right_ = obs.right_eye_px;
       lost_frames_ = 0;
       measure(bgr, obs);
+      obs.left_iris_px = obs.left_eye_px;
+      obs.right_iris_px = obs.right_eye_px;
       // Only the reported centres move: every stage above (skin sample, head-side row,
       // regions, pose) keeps working from the iris it was built and measured on — moving
       // them too changed the head-side scan and lost yaw on the validation clips.

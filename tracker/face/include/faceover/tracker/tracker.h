@@ -67,8 +67,13 @@ struct Observation {
   bool found = false;
   TrackStatus status = TrackStatus::Searching;
   uint64_t timestamp_ns = 0;        ///< as passed to track()
+  /// Reported eye centres: the irises moved TrackerConfig::eye_opening_offset_per_es down
+  /// (the eye opening's centre, what a landmark tracker reports).
   cv::Point2d left_eye_px;          ///< subject's own left eye (image right)
   cv::Point2d right_eye_px;
+  /// The tracked iris centres: what the templates are matched on and cut at, and what the
+  /// bridge, regions and pose measure from. Equal to left/right_eye_px when the offset is 0.
+  cv::Point2d left_iris_px, right_iris_px;
   double eye_separation_px = 0;
   HeadSides head_sides;             ///< LH = left_x_px (image left), RH = right_x_px
   cv::Point2d bridge_of_nose_px;    ///< BN: midpoint of the eyes
@@ -83,6 +88,7 @@ struct Observation {
   std::array<AuReading, kActionUnitCount> aus{};  ///< AU 2,4,6,9,12,16,20,26
   float confidence = 0;             ///< 0..1: mean template match quality of the pair, 0 when not found
   bool cold_started = false;        ///< this frame ran the cascades
+  bool templates_cut = false;       ///< this frame's cold start cut the templates (FaceTracker::template_centres())
   StageTimings timings;
   cv::Mat mouth_outline;            ///< Fig. 7 outline over regions.mouth (CV_8UC1), may be empty
   const AuReading& au(ActionUnit a) const { return aus[static_cast<std::size_t>(a) - 1]; }
@@ -173,6 +179,20 @@ struct TrackerConfig {
 /// `nose_depth` = <ES>, `eye_offset` = <ES>. Throws faceover::Error naming the key or the value.
 void set_option(TrackerConfig& config, const std::string& key, const std::string& value);
 
+/// The actor's eye templates cut from `bgr` centred on the two irises (frame pixels), at
+/// `config`'s canonical eye separation and template size: the one cut shared by the cold
+/// start and every recut (the studio's template move, ui/src/tracking_session.cpp). Pass
+/// iris centres (Observation::left_iris_px, FaceTracker::template_centres()), never the
+/// reported centres, which sit eye_opening_offset_per_es below them. Invalid templates
+/// when a patch would leave the frame.
+EyeTemplates cut_actor_templates(const cv::Mat& bgr, cv::Point2d left_iris_px, cv::Point2d right_iris_px,
+                                 const TrackerConfig& config);
+
+/// Two iris centres in frame pixels.
+struct IrisPair {
+  cv::Point2d left_px, right_px;  ///< subject's left (image right), subject's right
+};
+
 /// PoseMethod::Fused's yaw from the paper's and the point pose's (radians, MPEG-4 sign).
 double fused_yaw_rad(double paper_yaw_rad, double points_yaw_rad, const TrackerConfig& config);
 
@@ -194,6 +214,10 @@ class FaceTracker {
   double neutral_eye_separation_px() const { return neutral_.eye_separation_px; }
   const NeutralHead& neutral() const { return neutral_; }
   bool has_templates() const { return templates_.valid(); }
+  /// Where this tracker's cold start cut its templates (on the frame whose Observation has
+  /// templates_cut); nullopt when the templates came from a profile. Recutting there with
+  /// cut_actor_templates gives the same templates.
+  const std::optional<IrisPair>& template_centres() const { return template_centres_; }
   /// The profile learnt so far (templates, neutral head, skin, current thresholds).
   ActorProfile profile() const;
   const TrackerConfig& config() const { return config_; }
@@ -206,6 +230,7 @@ class FaceTracker {
   TrackerConfig config_;
   std::optional<CascadeEyeDetector> cascades_;
   EyeTemplates templates_;
+  std::optional<IrisPair> template_centres_;
   SkinModel skin_;
   NeutralHead neutral_;
   void point_pose(const cv::Mat& bgr, Observation& obs);
