@@ -90,6 +90,16 @@ ReferenceFrame measure(const Landmarks& l, cv::Size frame_size) {
   const double gap = (cv::norm(l[61] - l[67]) + cv::norm(l[62] - l[66]) + cv::norm(l[63] - l[65])) / 3.0;
   out.lip_gap = gap / out.eye_separation_px;
   out.lips_apart = out.lip_gap > kLipsApartGap;
+  // The eye line's frame: `along` towards the subject's left eye, `up` perpendicular.
+  const cv::Point2d along = (out.left_eye_px - out.right_eye_px) * (1.0 / out.eye_separation_px);
+  const cv::Point2d up(along.y, -along.x);
+  const cv::Point2d eye_mid = 0.5 * (out.left_eye_px + out.right_eye_px);
+  double brow = 0;
+  for (int i = 17; i <= 26; ++i) brow += (l[size_t(i)] - eye_mid).dot(up);
+  out.brow_height = brow / 10.0 / out.eye_separation_px;
+  out.mouth_width = cv::norm(l[54] - l[48]) / out.eye_separation_px;
+  out.eye_opening = (cv::norm(l[37] - l[41]) + cv::norm(l[38] - l[40]) + cv::norm(l[43] - l[47]) +
+                     cv::norm(l[44] - l[46])) / 4.0 / out.eye_separation_px;
   out.valid = true;
 
   std::vector<cv::Point3d> model;
@@ -117,6 +127,16 @@ ReferenceFrame measure(const Landmarks& l, cv::Size frame_size) {
   return out;
 }
 
+AuProxies au_proxies(const ReferenceFrame& f, const ReferenceFrame& n, const AuProxyRule& r) {
+  AuProxies a;
+  if (!f.valid) return a;
+  a.au2 = f.brow_height >= n.brow_height + r.brow_raise;
+  a.au4 = f.brow_height <= n.brow_height - r.brow_lower;
+  a.au12 = f.mouth_width >= n.mouth_width + r.corner_pull;
+  a.au6 = a.au12 && f.eye_opening <= n.eye_opening - r.eye_narrow;
+  return a;
+}
+
 // ---------------------------------------------------------------------------------------
 
 std::vector<TrackerRow> read_tracker_csv(const std::filesystem::path& path) {
@@ -128,7 +148,7 @@ std::vector<TrackerRow> read_tracker_csv(const std::filesystem::path& path) {
   std::map<std::string, std::size_t> col;
   for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
   const char* needed[] = {"frame",  "found",    "left_eye_x", "left_eye_y",   "right_eye_x", "right_eye_y",
-                          "yaw_deg", "pitch_deg", "roll_deg",   "mouth_height", "au26"};
+                          "yaw_deg", "pitch_deg", "roll_deg",   "mouth_height", "au26", "au2", "au4", "au6", "au12"};
   for (const char* n : needed)
     if (!col.count(n)) fail(path, 1, std::string("missing column '") + n + "'");
   std::vector<TrackerRow> rows;
@@ -151,6 +171,10 @@ std::vector<TrackerRow> read_tracker_csv(const std::filesystem::path& path) {
       r.roll_deg = num("roll_deg");
       r.mouth_height = num("mouth_height");
       r.au26 = int(num("au26"));
+      r.au2 = int(num("au2"));
+      r.au4 = int(num("au4"));
+      r.au6 = int(num("au6"));
+      r.au12 = int(num("au12"));
     }
     rows.push_back(r);
   }
@@ -267,6 +291,9 @@ ClipScore score_clip(const std::vector<TrackerRow>& tracker, const std::vector<R
   for (const auto& r : reference) by_frame[r.frame].push_back(&r);
   std::vector<double> eye_err, roll_err, yaw_t, yaw_r, pitch_t, pitch_r, mouth_t, mouth_r, all_yaw, all_pitch;
   int within = 0;
+  // The wrinkle AUs need the clip's median face first: keep each reference frame's face and
+  // the tracker's states (all 0 where it was not on that face).
+  std::vector<std::pair<ReferenceFrame, TrackerRow>> au_frames;
   for (const auto& t : tracker) {
     const auto it = by_frame.find(t.frame);
     if (it == by_frame.end()) continue;
@@ -291,6 +318,7 @@ ClipScore score_clip(const std::vector<TrackerRow>& tracker, const std::vector<R
       all_pitch.push_back(ref->pitch_rad * kDeg);
     }
     const bool on_face = t.found && best <= kOnFaceEs;
+    au_frames.push_back({*ref, on_face ? t : TrackerRow{}});
     if (!on_face) {
       if (ref->lips_apart) ++s.au26.false_neg;
       else ++s.au26.true_neg;
@@ -318,6 +346,35 @@ ClipScore score_clip(const std::vector<TrackerRow>& tracker, const std::vector<R
     else if (ref->lips_apart) ++s.au26.false_neg;
     else ++s.au26.true_neg;
   }
+  ReferenceFrame neutral;
+  {
+    std::vector<double> brow, width, opening;
+    for (const auto& [r, t] : au_frames) {
+      brow.push_back(r.brow_height);
+      width.push_back(r.mouth_width);
+      opening.push_back(r.eye_opening);
+    }
+    neutral.brow_height = median(brow);
+    neutral.mouth_width = median(width);
+    neutral.eye_opening = median(opening);
+  }
+  int either = 0, both = 0;
+  for (const auto& [r, t] : au_frames) {
+    const AuProxies p = au_proxies(r, neutral);
+    const auto add = [](F1& f, bool tracker, bool truth) {
+      if (tracker && truth) ++f.true_pos;
+      else if (tracker) ++f.false_pos;
+      else if (truth) ++f.false_neg;
+      else ++f.true_neg;
+    };
+    add(s.au2, t.au2 != 0, p.au2);
+    add(s.au4, t.au4 != 0, p.au4);
+    add(s.au6, t.au6 != 0, p.au6);
+    add(s.au12, t.au12 != 0, p.au12);
+    either += (t.au6 != 0) || (t.au12 != 0);
+    both += (t.au6 != 0) && (t.au12 != 0);
+  }
+  s.au6_with_au12 = either ? double(both) / either : kNaN;
   s.coverage = s.reference_frames ? double(s.scored_frames) / s.reference_frames : kNaN;
   s.eye_median_es = median(eye_err);
   s.eye_p95_es = percentile(eye_err, 95);

@@ -5,7 +5,8 @@
 //
 // A cell that misses the bar is marked with '✗'; yaw and pitch correlations are
 // held to the bar only where the reference's head moves more than ±5° (the range after
-// the correlation). Exit codes: 0, 1 (a file is missing or malformed), 2 usage.
+// the correlation). A second table scores the wrinkle AUs against landmark proxies
+// (measures.h AuProxyRule; F1 and, in brackets, the proxy's positive frames). Exit codes: 0, 1 (a file is missing or malformed), 2 usage.
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -48,6 +49,15 @@ int main(int argc, char** argv) {
               " yaw r (ref ±°) | pitch r (ref ±°) | mouth-height r | AU26 F1 |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   int rc = 0;
+  std::string au_table =
+      "\n| clip | set | AU2 F1 (proxy frames) | AU4 F1 | AU6 F1 | AU12 F1 | AU6 with AU12 |\n|---|---|---|---|---|---|---|\n";
+  const auto f1_cell = [](const F1& f) {
+    char buf[64];
+    const double v = f.f1();
+    if (std::isnan(v)) std::snprintf(buf, sizeof buf, "– (%d)", f.true_pos + f.false_neg);
+    else std::snprintf(buf, sizeof buf, "%.2f (%d)", v, f.true_pos + f.false_neg);
+    return std::string(buf);
+  };
   for (const auto& c : clips) {
     try {
       cv::Size size;
@@ -70,10 +80,15 @@ int main(int argc, char** argv) {
                   cell(100 * s.eye_within_010, "%.1f %%", true).c_str(),
                   cell(s.roll_median_deg, "%.2f", s.roll_median_deg <= 0.5).c_str(), yaw, pitch,
                   cell(s.mouth_r, "%.2f", s.mouth_r >= 0.9).c_str(), cell(s.au26.f1(), "%.2f", s.au26.f1() >= 0.8).c_str());
+      au_table += "| " + c.name + " | " + c.set + " | " + f1_cell(s.au2) + " | " + f1_cell(s.au4) + " | " +
+                  f1_cell(s.au6) + " | " + f1_cell(s.au12) + " | " + cell(100 * s.au6_with_au12, "%.0f %%", true) +
+                  " |\n";
     } catch (const std::exception& e) {
       std::fprintf(stderr, "tracker_score: %s: %s\n", c.name.c_str(), e.what());
       rc = 1;
     }
   }
+  // The wrinkle AUs against landmark proxies (measures.h AuProxyRule): not part of the bar.
+  std::printf("%s", au_table.c_str());
   return rc;
 }

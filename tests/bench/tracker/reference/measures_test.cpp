@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "faceover/support/error.h"
 
@@ -147,6 +148,91 @@ TEST(ReferenceScoring, ClipScoreByHand) {
   EXPECT_EQ(s.au26.false_neg, 1);
   EXPECT_EQ(s.au26.false_pos, 0);
   EXPECT_EQ(s.au26.true_neg, 2);
+}
+
+// A face with level eyes at (100,100)/(160,100) (ES 60), brows `brow_px` above the eye
+// line, mouth corners `width_px` apart, rotated by `roll_deg` about the eye midpoint.
+Landmarks expressive_face(double brow_px, double width_px, double roll_deg = 0) {
+  Landmarks l = face({100, 100}, {160, 100}, 4);
+  for (int i = 17; i <= 26; ++i) l[size_t(i)] = {90.0 + 8 * (i - 17), 100 - brow_px};
+  l[48] = {130 - width_px / 2, 190};
+  l[54] = {130 + width_px / 2, 190};
+  const cv::Matx23d r = cv::getRotationMatrix2D(cv::Point2f(130, 100), roll_deg, 1.0);
+  for (auto& p : l) p = {r(0, 0) * p.x + r(0, 1) * p.y + r(0, 2), r(1, 0) * p.x + r(1, 1) * p.y + r(1, 2)};
+  return l;
+}
+
+TEST(ReferenceMeasures, BrowHeightMouthWidthAndEyeOpeningInEyeSeparationsWhateverTheRoll) {
+  for (const double roll : {0.0, 12.0}) {
+    SCOPED_TRACE(roll);
+    const ReferenceFrame m = measure(expressive_face(18, 40, roll), {400, 300});
+    ASSERT_TRUE(m.valid);
+    EXPECT_NEAR(m.brow_height, 18.0 / 60, 1e-9);
+    EXPECT_NEAR(m.mouth_width, 40.0 / 60, 1e-9);
+    // Lid gaps |37−41| = |38−40| = 2 · 3 · sin 60° of the hexagon (face()).
+    EXPECT_NEAR(m.eye_opening, 6 * std::sin(M_PI / 3) / 60, 1e-9);
+  }
+}
+
+TEST(ReferenceMeasures, AuProxiesAgainstTheNeutralFaceByHand) {
+  ReferenceFrame n;
+  n.valid = true;
+  n.brow_height = 0.30;
+  n.mouth_width = 0.70;
+  n.eye_opening = 0.09;
+  auto f = n;
+  EXPECT_FALSE(au_proxies(f, n).au2 || au_proxies(f, n).au4 || au_proxies(f, n).au6 || au_proxies(f, n).au12);
+  f.brow_height = 0.36;  // +0.06 ≥ 0.05
+  EXPECT_TRUE(au_proxies(f, n).au2);
+  EXPECT_FALSE(au_proxies(f, n).au4);
+  f.brow_height = 0.34;  // +0.04 < 0.05
+  EXPECT_FALSE(au_proxies(f, n).au2);
+  f.brow_height = 0.25;  // −0.05 ≤ −0.04
+  EXPECT_TRUE(au_proxies(f, n).au4);
+  f = n;
+  f.eye_opening = 0.06;  // narrowed without a smile: a blink, not AU6
+  EXPECT_FALSE(au_proxies(f, n).au6);
+  f.mouth_width = 0.77;  // +0.07 ≥ 0.06: lip corners pulled
+  EXPECT_TRUE(au_proxies(f, n).au12);
+  EXPECT_TRUE(au_proxies(f, n).au6);
+  f.eye_opening = 0.08;  // −0.01: not narrowed enough
+  EXPECT_FALSE(au_proxies(f, n).au6);
+  EXPECT_TRUE(au_proxies(f, n).au12);
+  f.valid = false;
+  EXPECT_FALSE(au_proxies(f, n).au12);
+}
+
+TEST(ReferenceScoring, WrinkleAusAgainstTheProxiesOfTheClipsMedianFace) {
+  // Five frames; brows raised on frame 3, lip corners pulled on frame 4 (the median face is
+  // the neutral one of frames 0–2).
+  const cv::Size size(400, 300);
+  std::vector<ReferenceRow> ref;
+  const double brow[] = {18, 18, 18, 24, 18}, width[] = {40, 40, 40, 40, 46};
+  for (int f = 0; f < 5; ++f) ref.push_back({f, 0, true, expressive_face(brow[f], width[f])});
+  std::vector<TrackerRow> trk(5);
+  for (int f = 0; f < 5; ++f) {
+    trk[size_t(f)].frame = f;
+    trk[size_t(f)].found = true;
+    trk[size_t(f)].right_eye_px = {100, 100};
+    trk[size_t(f)].left_eye_px = {160, 100};
+  }
+  trk[3].au2 = 1;  // hit
+  trk[0].au2 = 1;  // false alarm
+  trk[4].au6 = trk[4].au12 = 1;  // AU12 hit, AU6 false alarm (the eyes did not narrow)
+  trk[1].au12 = 1;
+  trk[1].found = false;  // a miss: its AU12 does not count
+  const ClipScore s = score_clip(trk, ref, size);
+  EXPECT_EQ(s.au2.true_pos, 1);
+  EXPECT_EQ(s.au2.false_pos, 1);
+  EXPECT_EQ(s.au2.false_neg, 0);
+  EXPECT_NEAR(s.au2.f1(), 2.0 / 3, 1e-12);
+  EXPECT_EQ(s.au12.true_pos, 1);
+  EXPECT_EQ(s.au12.false_pos, 0);
+  EXPECT_DOUBLE_EQ(s.au12.f1(), 1.0);
+  EXPECT_EQ(s.au6.false_pos, 1);
+  EXPECT_DOUBLE_EQ(s.au6.f1(), 0.0);  // 2·0 / (0 + 1 + 0)
+  EXPECT_EQ(s.au4.true_pos + s.au4.false_pos + s.au4.false_neg, 0);
+  EXPECT_DOUBLE_EQ(s.au6_with_au12, 1.0);  // the one frame with either had both
 }
 
 TEST(ReferenceCsv, RoundTripAndErrorsNameTheFileAndLine) {

@@ -52,8 +52,30 @@ struct ReferenceFrame {
   bool pose_valid = false;
   double lip_gap = 0;         ///< inner-lip gap in ES: mean |61−67|, |62−66|, |63−65|
   bool lips_apart = false;    ///< lip_gap > kLipsApartGap
+  // Geometry behind the wrinkle-AU proxies (AuProxyRule), in ES, measured in the eye
+  // line's frame so that roll does not change them.
+  double brow_height = 0;     ///< mean height of the brow landmarks 17–26 above the eye line
+  double mouth_width = 0;     ///< |54 − 48|, the mouth corners
+  double eye_opening = 0;     ///< mean lid gap |37−41|, |38−40|, |43−47|, |44−46|
 };
 inline constexpr double kLipsApartGap = 0.10;
+
+/// Landmark proxies of the tracker's wrinkle AUs (issue 12). They are geometry, not an AU
+/// detector (none is packaged for Debian): each compares one frame with the clip's median
+/// face, taken as its neutral, in ES. Set before any tracker figure was seen, never fitted.
+///   AU2  brows raised   : brow_height ≥ median + brow_raise
+///   AU4  brows lowered  : brow_height ≤ median − brow_lower
+///   AU12 lip corners out: mouth_width ≥ median + corner_pull
+///   AU6  cheek raise    : eye_opening ≤ median − eye_narrow, with AU12 (a narrowing without
+///                         a smile is a blink or a squint, AU45/AU7, not a cheek raise)
+struct AuProxyRule {
+  double brow_raise = 0.05, brow_lower = 0.04, corner_pull = 0.06, eye_narrow = 0.02;
+};
+struct AuProxies {
+  bool au2 = false, au4 = false, au6 = false, au12 = false;
+};
+/// `neutral` holds the clip's medians of brow_height, mouth_width and eye_opening.
+AuProxies au_proxies(const ReferenceFrame& frame, const ReferenceFrame& neutral, const AuProxyRule& rule = {});
 
 /// Yaw, pitch and roll (MPEG-4 signs) of a rotation taking the generic face's frame to
 /// the camera's (the R of solvePnP). The face looks along −z of its frame, its eye axis
@@ -82,6 +104,7 @@ struct TrackerRow {
   double yaw_deg = 0, pitch_deg = 0, roll_deg = 0;
   double mouth_height = 0;
   int au26 = 0;
+  int au2 = 0, au4 = 0, au6 = 0, au12 = 0;  ///< the wrinkle detectors' 0/1 states
 };
 /// Reads a faceover-track CSV by column name (docs/tracker.md). Throws faceover::Error.
 std::vector<TrackerRow> read_tracker_csv(const std::filesystem::path& path);
@@ -122,6 +145,11 @@ struct ClipScore {
   double yaw_range_deg = 0, pitch_range_deg = 0;  ///< reference's (p95 − p5) / 2
   double yaw_gain = 0, pitch_gain = 0;  ///< least-squares slope of the tracker's angle on the reference's
   F1 au26;
+  /// The tracker's wrinkle AUs against the landmark proxies (AuProxyRule), found frames
+  /// and misses alike (a frame the tracker missed counts as a negative), and how often
+  /// AU6 and AU12 fired together where either fired (1 = never separated).
+  F1 au2, au4, au6, au12;
+  double au6_with_au12 = 0;
 };
 
 /// The tracker "found" the face of a frame when its eye midpoint lies within this many
