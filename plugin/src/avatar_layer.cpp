@@ -5,6 +5,8 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <utility>
+#include <vector>
 
 #include "faceover/colour/colour.h"
 #include "faceover/model/package.h"
@@ -99,6 +101,7 @@ std::shared_ptr<const AvatarAsset> load_avatar(const std::string& dir, const std
                     working_space);
 }
 
+// One avatar on one GL context, touched only on its slot's render thread.
 struct AvatarLayer::State {
   std::string ocio_config, working_space;
   FrameFormat frame;
@@ -110,6 +113,7 @@ struct AvatarLayer::State {
   int supersample = 0;
   render::Antialiasing method = render::Antialiasing::Silhouette;
   std::vector<std::vector<uint32_t>> band;  // per draw item, this tick's silhouette band
+  uint64_t draws = 0;                       // by `renderer`, the warm-up's included
 
   void use(std::shared_ptr<const AvatarAsset> next) {
     view.reset();
@@ -117,13 +121,23 @@ struct AvatarLayer::State {
     deformer = std::make_unique<puppet::Deformer>(asset->head, asset->weights);
   }
 
+  // GL objects die on the thread whose context owns them.
+  void release() {
+    view.reset();
+    renderer.reset();
+    deformer.reset();
+    asset.reset();
+    band.clear();
+  }
+
   // The render target is the head's box; it changes only with the frame, the head size
-  // or the antialiasing, so the context is rebuilt only then.
+  // or the antialiasing (a slot's TargetKey), so a slot makes one context.
   void ensure_target(cv::Size size, int ss) {
     if (renderer && size == target && ss == supersample && view) return;
     view.reset();
     if (!renderer || size != target || ss != supersample) {
       renderer.reset();
+      draws = 0;
       // The colour once per pixel and the silhouette's coverage from ss x ss samples
       // (capped at the driver's maximum), a half target read back as half: on llvmpipe
       // a third of the cost of multisampling the whole draw (docs/performance.md).
@@ -134,61 +148,24 @@ struct AvatarLayer::State {
     }
     view = std::make_unique<model::AvatarView>(*renderer, deformer->posed());
   }
-};
 
-AvatarLayer::AvatarLayer(std::shared_ptr<const AvatarAsset> asset, std::string ocio_config, std::string working_space,
-                         FrameFormat frame)
-    : thread_(std::make_unique<RenderThread>()), state_(std::make_unique<State>()) {
-  state_->ocio_config = std::move(ocio_config);
-  state_->working_space = std::move(working_space);
-  state_->frame = frame;
-  thread_->post([s = state_.get(), asset = std::move(asset)]() mutable { s->use(std::move(asset)); });
-}
-
-AvatarLayer::~AvatarLayer() {
-  // GL objects die on the thread whose context owns them.
-  try {
-    thread_->run([s = state_.get()] {
-      s->view.reset();
-      s->renderer.reset();
-    });
-  } catch (...) {  // a failed load is rethrown here; nothing left to release
-  }
-  thread_.reset();
-}
-
-bool AvatarLayer::ready() { return !thread_->busy(); }
-
-void AvatarLayer::set_antialiasing_method(render::Antialiasing method) {
-  thread_->run([s = state_.get(), method] {
-    s->method = method;
-    s->view.reset();
-    s->renderer.reset();
-  });
-}
-
-void AvatarLayer::set_asset(std::shared_ptr<const AvatarAsset> asset) {
-  thread_->run([s = state_.get(), asset = std::move(asset)]() mutable { s->use(std::move(asset)); });
-}
-
-AvatarTile AvatarLayer::render(const anim::FapFrame& frame, const Settings& settings, glm::vec2 follow_offset_es) {
-  AvatarTile tile;
-  thread_->run([&, s = state_.get()] {
-    if (!s->asset) s->use(nullptr);
+  void draw(const anim::FapFrame& frame, const Settings& settings, glm::vec2 follow_offset_es, AvatarTile& tile) {
+    if (!asset) use(nullptr);
     const auto t0 = std::chrono::steady_clock::now();
-    const HeadGeometry& g = s->asset->geometry;
+    const HeadGeometry& g = asset->geometry;
+    tile.asset = asset.get();
     Placement pl;
     pl.x = settings.head_x;
     pl.y = settings.head_y;
     pl.head_height = settings.head_height;
     pl.offset_es = follow_offset_es;
-    const Framing framing = frame_head(g, pl, s->frame);
-    s->ensure_target(framing.box.size(), static_cast<int>(settings.antialias));
+    const Framing framing = frame_head(g, pl, this->frame);
+    ensure_target(framing.box.size(), static_cast<int>(settings.antialias));
 
     // The deformation poses the head (expression, jaw, lids, eyes and the head rotation
     // of FAPs 48-50 about the top of the spine, blended into the neck); the placement's
     // extra rotation turns the posed head about the same pivot.
-    const model::Head& posed = s->deformer->deform(puppet::pose_from_frame(frame, s->deformer->fapu()));
+    const model::Head& posed = deformer->deform(puppet::pose_from_frame(frame, deformer->fapu()));
     const glm::mat4 model = head_rotation(g, 0, 0, 0, glm::radians(settings.head_pitch_deg),
                                           glm::radians(settings.head_yaw_deg), glm::radians(settings.head_roll_deg));
     const StudioLight sl = studio_light(settings.key_intensity, settings.key_azimuth_deg, settings.key_elevation_deg,
@@ -201,38 +178,173 @@ AvatarTile AvatarLayer::render(const anim::FapFrame& frame, const Settings& sett
     tile.times.deform_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
     // Only the rectangle the head covers this tick (inside the frame) is drawn, cleared
     // and read back: the box must hold any pose, the head fills a third of it.
-    const cv::Rect covered = covered_rect(posed, framing, model, s->frame, 2);
+    const cv::Rect covered = covered_rect(posed, framing, model, this->frame, 2);
     tile.times.render_us = 0;
     if (covered.empty()) return;
-    s->renderer->set_viewport(covered.width, covered.height);
+    renderer->set_viewport(covered.width, covered.height);
     // The head is closed towards the camera: culling what faces away saves the
     // rasteriser a third of its work.
-    std::vector<render::DrawItem> items = s->view->draw_items(model);
+    std::vector<render::DrawItem> items = view->draw_items(model);
     const render::Camera camera = crop(framing, covered).camera;
-    s->band.resize(items.size());
+    band.resize(items.size());
     for (size_t k = 0; k < items.size(); ++k) {
       items[k].cull_back_faces = settings.cull_back_faces;
       items[k].blend = render::Blend::Opaque;  // skin, eyes and teeth are opaque
-      if (k >= s->asset->live_indices.size()) continue;
-      items[k].indices = &s->asset->live_indices[k];
+      if (k >= asset->live_indices.size()) continue;
+      items[k].indices = &asset->live_indices[k];
       // Culled, the outline is where front faces meet back faces or a border: the
       // antialiasing counts samples along it only.
       if (settings.cull_back_faces && settings.antialias > 1) {
-        s->band[k] = render::silhouette_band(items[k].mesh->positions, s->asset->live_indices[k],
-                                             s->asset->live_adjacency[k],
-                                             camera.projection * camera.view * items[k].model,
-                                             glm::ivec2(covered.width, covered.height));
-        items[k].coverage_indices = &s->band[k];
+        band[k] = render::silhouette_band(items[k].mesh->positions, asset->live_indices[k], asset->live_adjacency[k],
+                                          camera.projection * camera.view * items[k].model,
+                                          glm::ivec2(covered.width, covered.height));
+        items[k].coverage_indices = &band[k];
       }
     }
-    tile.image = s->renderer->render_pixels(items, camera, glm::vec4(0.0f), light);
+    tile.context_draws_before = draws;
+    tile.image = renderer->render_pixels(items, camera, glm::vec4(0.0f), light);
+    ++draws;
     tile.times.render_us = since_us(t1);
-    const render::RenderTimes rt = s->renderer->last_times();
+    const render::RenderTimes rt = renderer->last_times();
     tile.times.draw_us = rt.draw_us;
     tile.times.resolve_us = rt.resolve_us;
     tile.times.readback_us = rt.readback_us;
     tile.origin = covered.tl();
+  }
+
+  // One complete draw and readback of the rest pose, off screen, for `settings`'
+  // target: the context's shaders are compiled (llvmpipe compiles a shader variant at
+  // its first draw), the mesh and texture uploaded and every pass run once. Centred, so
+  // a head placed off the frame is warmed up all the same (the box's size, and so the
+  // context, does not depend on where it is placed).
+  void warm_up(Settings settings) {
+    settings.head_x = 0.5;
+    settings.head_y = 0.5;
+    AvatarTile tile;
+    draw(anim::FapFrame{}, settings, glm::vec2(0.0f), tile);
+    if (draws == 0) throw Error("avatar '" + asset->name + "': the warm-up draw covered no pixel");
+  }
+};
+
+struct AvatarLayer::Slot {
+  TargetKey key;
+  std::shared_ptr<const AvatarAsset> asset;  // as asked for (nullptr = the generic head)
+  std::unique_ptr<RenderThread> thread = std::make_unique<RenderThread>();
+  std::unique_ptr<State> state = std::make_unique<State>();
+  bool releasing = false;
+
+  // Releases the GL objects on the slot's thread and joins it; never throws.
+  ~Slot() {
+    try {
+      thread->run([s = state.get()] { s->release(); });
+    } catch (...) {  // a failed warm-up is rethrown here; nothing left to release
+    }
+    thread.reset();
+  }
+};
+
+AvatarLayer::AvatarLayer(std::shared_ptr<const AvatarAsset> asset, std::string ocio_config, std::string working_space,
+                         FrameFormat frame, const Settings& settings, WarmUpWait wait)
+    : ocio_config_(std::move(ocio_config)),
+      working_space_(std::move(working_space)),
+      frame_(frame),
+      wait_(wait),
+      settings_(settings) {
+  start_warm_up(std::move(asset), key_of(settings));
+}
+
+AvatarLayer::~AvatarLayer() = default;  // each Slot releases its GL objects on its thread
+
+AvatarLayer::TargetKey AvatarLayer::key_of(const Settings& settings) const {
+  return TargetKey{settings.head_height, settings.antialias, method_};
+}
+
+void AvatarLayer::start_warm_up(std::shared_ptr<const AvatarAsset> asset, const TargetKey& key) {
+  // A warm-up that a newer request overtakes finishes beside and is then dropped.
+  if (pending_) retired_.push_back(std::move(pending_));
+  auto slot = std::make_unique<Slot>();
+  slot->key = key;
+  slot->asset = asset;
+  State& s = *slot->state;
+  s.ocio_config = ocio_config_;
+  s.working_space = working_space_;
+  s.frame = frame_;
+  s.method = key.method;
+  Settings settings = settings_;
+  settings.head_height = key.head_height;
+  settings.antialias = key.antialias;
+  slot->thread->post([&s, asset = std::move(asset), settings]() mutable {
+    s.use(std::move(asset));
+    s.warm_up(settings);
   });
+  pending_ = std::move(slot);
+}
+
+void AvatarLayer::promote(bool wait) {
+  if (!pending_ || (!wait && pending_->thread->busy())) return;
+  try {
+    pending_->thread->run([] {});  // rethrows the warm-up's failure
+  } catch (const std::exception& e) {
+    warm_up_error_ = e.what();
+    retired_.push_back(std::move(pending_));
+    return;
+  }
+  ++warm_ups_;
+  if (active_) retired_.push_back(std::move(active_));
+  active_ = std::move(pending_);
+}
+
+void AvatarLayer::reap(bool wait) {
+  // A retired slot's release is posted once it is idle and it is joined once that is
+  // done, so the host's thread never waits for a context's teardown (unless `wait`).
+  std::erase_if(retired_, [wait](std::unique_ptr<Slot>& slot) {
+    if (!wait && slot->thread->busy()) return false;
+    if (!slot->releasing) {
+      slot->releasing = true;
+      slot->thread->post([s = slot->state.get()] { s->release(); });
+        if (!wait) return false;
+    }
+    return true;  // ~Slot: waits (nothing left when idle), then joins
+  });
+}
+
+bool AvatarLayer::ready() {
+  promote(false);
+  return active_ != nullptr;
+}
+
+void AvatarLayer::set_antialiasing_method(render::Antialiasing method) {
+  method_ = method;
+  promote(true);  // whatever is warming finishes first
+  start_warm_up(active_ ? active_->state->asset : nullptr, key_of(settings_));
+  promote(true);
+  reap(true);
+}
+
+void AvatarLayer::set_asset(std::shared_ptr<const AvatarAsset> asset) {
+  start_warm_up(std::move(asset), key_of(settings_));
+}
+
+std::string AvatarLayer::take_warm_up_error() { return std::exchange(warm_up_error_, std::string()); }
+
+AvatarTile AvatarLayer::render(const anim::FapFrame& frame, const Settings& settings, glm::vec2 follow_offset_es) {
+  const bool wait = wait_ == WarmUpWait::Always;
+  settings_ = settings;
+  promote(wait);
+  // A new target (head size, antialiasing) warms up on a context of its own while the
+  // one on air goes on drawing at its own size. One warm-up at a time: a slider dragged
+  // over many ticks warms up its latest value once the one before is done.
+  if (!pending_ && active_ && !(active_->key == key_of(settings))) {
+    start_warm_up(active_->state->asset, key_of(settings));
+    promote(wait);
+  }
+  reap(wait);
+  AvatarTile tile;
+  if (!active_) return tile;
+  Settings drawn = settings;
+  drawn.head_height = active_->key.head_height;
+  drawn.antialias = active_->key.antialias;
+  active_->thread->run([&, s = active_->state.get()] { s->draw(frame, drawn, follow_offset_es, tile); });
   const auto t2 = std::chrono::steady_clock::now();
   // The part of the tile the head covers: the data window need hold no more.
   // Half floats: any bit set but the sign is a non-zero alpha.

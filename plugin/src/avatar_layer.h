@@ -11,10 +11,12 @@
 // work runs on its RenderThread. Errors: faceover::Error naming the file or stage.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -58,6 +60,12 @@ struct AvatarTile {
   cv::Mat image;
   cv::Point origin;
   cv::Rect tight;
+  /// The avatar drawn (the embedded generic head: the one the render thread built).
+  const AvatarAsset* asset = nullptr;
+  /// How many draws the GL context behind this tile had made before it: at least 1 for
+  /// every tile render() returns (the warm-up's off-screen draw), so no tick pays for a
+  /// context's first draw (shader compile, uploads: ~250 ms on llvmpipe).
+  uint64_t context_draws_before = 0;
   /// Where the time went, microseconds (for bench_plugin and the debug log).
   struct Times {
     double deform_us = 0;    ///< FAPs -> vertex positions (puppet::Deformer) and the framing
@@ -69,34 +77,85 @@ struct AvatarTile {
   } times;
 };
 
+/// When render() may wait for an avatar to be made ready.
+enum class WarmUpWait : uint32_t {
+  /// Never (a live host): render() draws the avatar that is warm, and an avatar or a
+  /// target still warming up shows from the first tick after it is ready.
+  Never = 1,
+  /// Always (lockstep, offline, benches): render() first waits for whatever is warming,
+  /// so every run shows the same avatar on the same tick.
+  Always = 2,
+};
+
 class RenderThread;
 
+/// The avatar layer of one pipeline. Every avatar is made ready before it is drawn on
+/// air: loaded, posed, its GL context opened, its mesh and texture uploaded and one
+/// complete off-screen draw and readback made (the warm-up, on the thread and context
+/// that will draw it live), so no tick pays for shader compiles and first uploads. The
+/// same holds for a new avatar from set_asset() and for a change of the render target
+/// (head_height, antialias, the method): the warm-up runs on a second render thread
+/// with its own context while the current one stays on air, and the two are swapped
+/// at the first render() after it is done.
 class AvatarLayer {
  public:
   /// Starts the render thread and begins loading `asset` (nullptr = the embedded
-  /// generic head) and opening its GL context there, without waiting.
+  /// generic head), opening its GL context and warming it up for `settings`, without
+  /// waiting.
   AvatarLayer(std::shared_ptr<const AvatarAsset> asset, std::string ocio_config, std::string working_space,
-              FrameFormat frame);
+              FrameFormat frame, const Settings& settings = Settings::defaults(),
+              WarmUpWait wait = WarmUpWait::Always);
   ~AvatarLayer();
   AvatarLayer(const AvatarLayer&) = delete;
   AvatarLayer& operator=(const AvatarLayer&) = delete;
 
-  /// False while the avatar is still loading (a live host does not wait for it).
+  /// True once an avatar is warm (render() then draws it); false while the first one
+  /// is still loading and warming up (a live host does not wait for it). Throws
+  /// faceover::Error when the first avatar failed to load or warm up.
   [[nodiscard]] bool ready();
   /// The antialiasing method of later renders (default Antialiasing::Silhouette; the
-  /// `antialias` setting is its samples per axis). For bench_plugin's comparisons.
+  /// `antialias` setting is its samples per axis). For bench_plugin's comparisons;
+  /// waits until the avatar is warm with it.
   void set_antialiasing_method(render::Antialiasing method);
-  /// Swaps in another avatar from the next render().
+  /// Swaps in another avatar (nullptr = the embedded generic head) once it is warm; the
+  /// current one is drawn until then (WarmUpWait::Never).
   void set_asset(std::shared_ptr<const AvatarAsset> asset);
   /// Renders the avatar for this tick's chain output with the current settings
   /// (placement, extra rotation, lighting, antialiasing); waits for the render thread.
+  /// With WarmUpWait::Never and nothing warm yet the tile is empty (asset == nullptr).
   AvatarTile render(const anim::FapFrame& frame, const Settings& settings, glm::vec2 follow_offset_es);
+  /// The reason a later avatar or target failed to warm up (the one on air stays), once;
+  /// empty when nothing failed since the last call.
+  std::string take_warm_up_error();
+  /// How many warm-ups have finished (for tests and the debug log).
+  [[nodiscard]] uint64_t warm_ups() const { return warm_ups_; }
 
   struct State;
+  struct Slot;
 
  private:
-  std::unique_ptr<RenderThread> thread_;
-  std::unique_ptr<State> state_;  // touched only on the render thread
+  /// What a render target (and so a GL context) is made for.
+  struct TargetKey {
+    double head_height = 0;
+    int64_t antialias = 0;
+    render::Antialiasing method = render::Antialiasing::Silhouette;
+    bool operator==(const TargetKey&) const = default;
+  };
+  TargetKey key_of(const Settings& settings) const;
+  void start_warm_up(std::shared_ptr<const AvatarAsset> asset, const TargetKey& key);
+  void promote(bool wait);
+  void reap(bool wait);
+
+  std::string ocio_config_, working_space_;
+  FrameFormat frame_;
+  WarmUpWait wait_;
+  render::Antialiasing method_ = render::Antialiasing::Silhouette;
+  Settings settings_;                  // the latest settings (a warm-up's placement)
+  std::unique_ptr<Slot> active_;       // the avatar on air, warm
+  std::unique_ptr<Slot> pending_;      // the one warming up, if any
+  std::vector<std::unique_ptr<Slot>> retired_;  // releasing their GL objects
+  std::string warm_up_error_;
+  uint64_t warm_ups_ = 0;
 };
 
 }  // namespace faceover::plugin

@@ -229,22 +229,27 @@ struct Pipeline::Impl {
 
   void draw_avatar(LayerCanvas& canvas, const Settings& s, const faceover::anim::FapFrame& f, uint64_t tick_index) {
     if (!avatar) return;
-    // A live host never waits for the avatar to load; lockstep does, so runs repeat.
-    if (s.camera_sync != "lockstep" && !avatar->ready()) return;
+    // A live host never waits for an avatar to warm up (it draws the one on air, or
+    // none at first); lockstep does, so runs repeat (AvatarLayer's WarmUpWait).
     const double tick_s = static_cast<double>(desc.rate_den) / desc.rate_num;
     const glm::vec2 offset = s.follow ? follow.offset_es(f.source_sequence, f.tracked, tick_s) * static_cast<float>(s.follow_gain)
                                       : glm::vec2(0.0f);
     avatar_tile = avatar->render(f, s, offset);
+    if (const std::string e = avatar->take_warm_up_error(); !e.empty())
+      host_log(VSP_LOG_ERROR, "faceover: avatar: " + e + (avatar_tile.asset ? "; keeping the avatar on air" : ""));
     if (avatar_tile.tight.empty()) return;
     canvas.put(avatar_tile.image(avatar_tile.tight), avatar_tile.origin + avatar_tile.tight.tl(), static_cast<float>(s.key_gain));
-    if (!avatar_on_air) {
-      // Once per pipeline: a live host goes on without the avatar while it loads, so
-      // the operator (and scripts/soak, whose warm-up starts here) learns when it shows.
-      avatar_on_air = true;
-      host_log(VSP_LOG_INFO, "faceover: tick " + std::to_string(tick_index) + ": the avatar is on air");
+    if (avatar_tile.asset != avatar_on_air) {
+      // A live host goes on without the avatar while it warms up, so the operator (and
+      // scripts/soak, whose warm-up starts here) learns when it shows, and when a new
+      // one replaces it.
+      host_log(VSP_LOG_INFO, "faceover: tick " + std::to_string(tick_index) +
+                                 (avatar_on_air ? ": avatar '" + avatar_tile.asset->name + "' replaces the one on air"
+                                                : std::string(": the avatar is on air")));
+      avatar_on_air = avatar_tile.asset;
     }
   }
-  bool avatar_on_air = false;
+  const AvatarAsset* avatar_on_air = nullptr;  // identity only (never dereferenced)
 
   cv::Mat feedback_rgba;
   std::string avatar_error;
@@ -262,8 +267,9 @@ Pipeline::Pipeline(const VspInstanceDesc& desc, const Settings& settings, std::s
   if (VSP_HAS_FIELD(&desc, VspInstanceDesc, pixel_aspect_den) && desc.pixel_aspect_num > 0 && desc.pixel_aspect_den > 0)
     p.pixel_aspect = static_cast<double>(desc.pixel_aspect_num) / desc.pixel_aspect_den;
   try {
-    p.avatar = std::make_unique<AvatarLayer>(std::move(avatar), host_ocio_config(), host_working_space(),
-                                             FrameFormat{desc.width, desc.height, p.pixel_aspect});
+    p.avatar = std::make_unique<AvatarLayer>(
+        std::move(avatar), host_ocio_config(), host_working_space(), FrameFormat{desc.width, desc.height, p.pixel_aspect},
+        settings, settings.camera_sync == "lockstep" ? WarmUpWait::Always : WarmUpWait::Never);
   } catch (const std::exception& e) {
     host_log(VSP_LOG_ERROR, std::string("faceover: the avatar layer is off: ") + e.what());
   }

@@ -43,6 +43,8 @@ target_compile_definitions(plugin_live_test PRIVATE FACEOVER_PLUGIN_PATH="$<TARG
 faceover_test(plugin_layer_canvas_test SOURCES layer_canvas_test.cpp LIBS faceover_plugin_core Imath::Imath)
 faceover_test(plugin_placement_test SOURCES placement_test.cpp LIBS faceover_plugin_core)
 faceover_test(plugin_follow_test SOURCES follow_test.cpp LIBS faceover_plugin_core)
+# The avatar layer's warm-up before it goes on air (GL: EGL surfaceless).
+faceover_test(plugin_avatar_layer_test SOURCES avatar_layer_test.cpp LIBS faceover_plugin_core)
 # The render thread, and a host with its own GL context current across process().
 faceover_test(plugin_render_thread_test SOURCES render_thread_test.cpp
   LIBS faceover_plugin_core PkgConfig::EGL PkgConfig::GLESV2)

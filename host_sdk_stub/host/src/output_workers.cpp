@@ -36,6 +36,8 @@ OutputWorkers::OutputWorkers(int width_px, int height_px, std::size_t layer_coun
     // Named, so `top -H` and /proc/<pid>/task/*/comm tell the writers apart.
     pthread_setname_np(w->thread.native_handle(), w.get() == record_ ? "vshost-record" : "vshost-monitor");
   }
+  std::unique_lock lock(mutex_);
+  started_cv_.wait(lock, [this] { return started_ == workers_.size(); });
 }
 
 OutputWorkers::~OutputWorkers() {
@@ -137,6 +139,8 @@ void OutputWorkers::run(Worker& w) {
     }
   }
   std::unique_lock lock(mutex_);
+  ++started_;
+  started_cv_.notify_all();
   for (;;) {
     w.wake.wait(lock, [&] { return stop_ || !w.queue.empty(); });
     if (stop_) return;

@@ -119,6 +119,10 @@ struct Session::Impl {
     }
     if (options.tick_log_path) tick_log.reserve(static_cast<size_t>(std::min<uint64_t>(options.frames, 1u << 20)));
     start_workers();
+    // The plate's first frame (a generated or still plate is made and converted here,
+    // once) before the clock's first tick, so tick 0 does not pay for it and make tick 1
+    // late (--tick-log showed tick 0's own work at 15 ms on a quiet machine).
+    held_plate = &plate->next(w, h);
   }
 
   void create_instances(const std::vector<PluginLayer>& pl) {
@@ -358,7 +362,8 @@ struct Session::Impl {
     const uint64_t t = tick.tick_index;
     // The plate's first frame is held for plate_delay ticks, so from then on tick t shows
     // plate frame t - plate_delay under the layer the plugin made from the same moment.
-    if (t == 0 || t > plate_delay) held_plate = &plate->next(w, h);
+    // (Frame 0 was read before the first tick.)
+    if (t > plate_delay) held_plate = &plate->next(w, h);
     const ImageRGBA& plate_frame = *held_plate;
     const VspImage programme = vsp_image_view(plate_frame, colour.working_space);
     for (auto& slot : layers) {

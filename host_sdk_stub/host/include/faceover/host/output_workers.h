@@ -74,6 +74,9 @@ class OutputWorkers {
   /// no thread.
   /// `on_record_start` runs once on the record thread, after its priority is set and
   /// before its first frame; if it throws, the error reaches the tick thread like a sink's.
+  /// Returns once every worker thread has started (priority set, on_record_start done):
+  /// a first tick right after it met them starting up (the OpenEXR pool being made)
+  /// and its hand-off took 4-13 ms (--tick-log).
   OutputWorkers(int width_px, int height_px, std::size_t layer_count, std::size_t depth, bool realtime, Sink record,
                 Sink monitor, int writer_nice = 0, std::function<void()> on_record_start = {});
   /// Stops the workers; frames still queued are not written (call drain() first).
@@ -128,6 +131,8 @@ class OutputWorkers {
   Worker* record_ = nullptr;  // the record sink's worker, if any
   std::deque<std::unique_ptr<OutputFrame>> records_only_;  // queued records-only entries
   bool stop_ = false;
+  std::size_t started_ = 0;  // worker threads that are past their start-up
+  std::condition_variable started_cv_;
   std::exception_ptr error_;
   uint64_t dropped_ = 0;
 };
