@@ -2,6 +2,8 @@
 // deformation per tick, the render per frame at 720p and 1080p on llvmpipe.
 // Numbers and the command: docs/performance.md "Puppetry and avatar render".
 #include <algorithm>
+#include <chrono>
+#include <optional>
 #include <cmath>
 #include <ctime>
 #include <filesystem>
@@ -11,6 +13,7 @@
 #include "faceover/model/head.h"
 #include "faceover/model/view.h"
 #include "faceover/puppet/deformer.h"
+#include "faceover/puppet/gpu_deformation.h"
 #include "faceover/puppet/weights.h"
 
 namespace {
@@ -124,6 +127,48 @@ void BM_RenderFrame(benchmark::State& state) {
 BENCHMARK(BM_RenderFrame)
     ->Args({1280, 720, 2, 1})->Args({1280, 720, 2, 2})->Args({1280, 720, 1, 2})
     ->Args({1920, 1080, 2, 1})->Args({1920, 1080, 2, 2})->Args({1920, 1080, 1, 2})
+    ->MinTime(2.0)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Deformation + upload + draw + readback per tick, by path (1 CPU: Deformer::deform,
+// positions and normals uploaded every draw; 2 GPU: GpuDeformation::update, uniforms
+// only, the vertex shader poses the static buffers), in one run, at 720p and 1080p with
+// the player's GL 4x multisampling into RGBA16F (antialias 2) and without (1). deform_us
+// is the CPU step alone (Deformer::deform or GpuDeformation::update); draw_us the
+// renderer's draw stage (uploads, vertex and fragment work until glFinish).
+void BM_DeformAndDraw(benchmark::State& state) {
+  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1)), aa = static_cast<int>(state.range(2));
+  const auto path = static_cast<puppet::DeformPath>(state.range(3));
+  puppet::Deformer deformer(head(), weights(puppet::WeightMethod::Smooth));
+  render::Renderer renderer(w, h, render::TargetOptions{aa, render::Antialiasing::Multisample, render::Precision::Half});
+  model::AvatarView view(renderer, deformer.posed());
+  std::optional<puppet::GpuDeformation> gpu;
+  if (path == puppet::DeformPath::Gpu) gpu.emplace(deformer, renderer);
+  const float height = (head().y_max - head().y_min) * 1.15f;
+  const glm::vec3 target(0.0f, 0.5f * (head().y_min + head().y_max), 0.0f);
+  const auto camera = render::Camera::perspective(target + glm::vec3(0, 0, 1), target, {0, 1, 0}, 2 * std::atan(height / 2),
+                                                  static_cast<float>(w) / static_cast<float>(h), 0.1f, 5.0f);
+  const render::Lighting lighting;
+  int tick = 0;
+  double deform = 0, draw = 0;
+  const double cpu0 = process_cpu_us();
+  for (auto _ : state) {
+    const puppet::FacePose pose = pose_at(deformer.fapu(), tick++);
+    const auto t0 = std::chrono::steady_clock::now();
+    if (gpu) gpu->update(pose);
+    else deformer.deform(pose);
+    deform += std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    benchmark::DoNotOptimize(renderer.render_pixels(gpu ? gpu->draw_items(view) : view.draw_items(), camera, glm::vec4(0.0f), lighting));
+    draw += renderer.last_times().draw_us;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["all_threads_cpu_us"] = (process_cpu_us() - cpu0) / n;
+  state.counters["deform_us"] = deform / n;
+  state.counters["draw_us"] = draw / n;
+  state.SetLabel(puppet::deform_path_name(path));
+}
+BENCHMARK(BM_DeformAndDraw)
+    ->Args({1280, 720, 1, 1})->Args({1280, 720, 1, 2})->Args({1280, 720, 2, 1})->Args({1280, 720, 2, 2})
+    ->Args({1920, 1080, 1, 1})->Args({1920, 1080, 1, 2})->Args({1920, 1080, 2, 1})->Args({1920, 1080, 2, 2})
     ->MinTime(2.0)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Crease metric (reported as counters, not timed): the displacement field's discrete

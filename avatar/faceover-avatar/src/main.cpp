@@ -9,7 +9,8 @@
 //   faceover-avatar photograph avatar/ --out dir/    (synthetic front.png, side.png and
 //                         markup.json of a package, from its known FDPs: demo input)
 //   faceover-avatar animate avatar/ --fap FILE.fap [--timecode-sidecar F] --out DIR
-//                         [--size WxH] [--weights smooth|barycentric] [--png] [--ocio-config FILE]
+//                         [--size WxH] [--weights smooth|barycentric] [--deform cpu|gpu] [--png]
+//                         [--ocio-config FILE]
 //                         (renders the .fap onto the avatar: DIR/frame_NNNNNN.exr with timecode)
 // build and default also compute the puppetry weights into the package (puppetry.bin).
 //
@@ -47,7 +48,7 @@ const char* kUsage =
     "  faceover-avatar default --out DIR\n"
     "  faceover-avatar photograph DIR --out PHOTO_DIR\n"
     "  faceover-avatar animate DIR --fap FILE.fap [--timecode-sidecar FILE] --out DIR [--size WxH]\n"
-    "                  [--weights smooth|barycentric] [--png] [--ocio-config FILE]\n"
+    "                  [--weights smooth|barycentric] [--deform cpu|gpu] [--png] [--ocio-config FILE]\n"
     "                  [--close-up FDP [--close-up-mm MM]]   (aim at one FDP, e.g. 3.5 = left eye)\n";
 
 struct Args {
@@ -179,7 +180,8 @@ int cmd_photograph(int argc, char** argv) {
 }  // namespace
 
 int cmd_animate(int argc, char** argv) {
-  const Args a = parse(argc, argv, {"--fap", "--timecode-sidecar", "--out", "--size", "--weights", "--ocio-config", "--close-up", "--close-up-mm"},
+  const Args a = parse(argc, argv, {"--fap", "--timecode-sidecar", "--out", "--size", "--weights", "--deform", "--ocio-config", "--close-up",
+                        "--close-up-mm"},
                        {"--png"});
   if (a.positional.size() != 1) throw Usage("animate takes one package folder");
   faceover::puppet::PlayerOptions o;
@@ -195,6 +197,11 @@ int cmd_animate(int argc, char** argv) {
     const auto method = faceover::puppet::parse_weight_method(*m);
     if (!method) throw Usage("--weights must be smooth or barycentric");
     o.method = *method;
+  }
+  if (auto d = opt(a, "--deform")) {
+    const auto path = faceover::puppet::parse_deform_path(*d);
+    if (!path) throw Usage("--deform must be cpu or gpu");
+    o.deform = *path;
   }
   if (auto s = opt(a, "--timecode-sidecar")) o.timecode_sidecar = *s;
   if (auto c = opt(a, "--ocio-config")) o.ocio_config = *c;

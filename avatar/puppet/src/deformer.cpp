@@ -229,17 +229,22 @@ void Deformer::build_lids() {
   }
 }
 
-const model::Head& Deformer::deform(const FacePose& pose) {
-  // 1. The jaw: rotation about the hinge taking the chin along its displacement.
+Deformer::Jaw Deformer::jaw_motion(const FacePose& pose) const {
+  // The rotation about the hinge taking the chin along its displacement, plus the rest
+  // of that displacement as a translation.
   const glm::vec3 chin_d = pose.fdp_displacement_m[static_cast<size_t>(mpeg4::FdpId::parse("2.1").dense_index())];
   const glm::vec2 from(chin_.y - jaw_hinge_.y, chin_.z - jaw_hinge_.z);
   const glm::vec2 to(chin_.y + chin_d.y - jaw_hinge_.y, chin_.z + chin_d.z - jaw_hinge_.z);
   const float jaw_angle = std::atan2(to.y, to.x) - std::atan2(from.y, from.x);
-  const glm::mat3 jaw_rotation = glm::mat3(glm::rotate(glm::mat4(1.0f), jaw_angle, glm::vec3(1, 0, 0)));
-  const glm::vec3 jaw_shift = chin_ + chin_d - (jaw_hinge_ + jaw_rotation * (chin_ - jaw_hinge_));
-  auto jaw = [&](glm::vec3 p) { return jaw_hinge_ + jaw_rotation * (p - jaw_hinge_) + jaw_shift; };
-  // 2. Skin from the controls, on the jaw where J says.
-  std::vector<glm::vec3> control_d(weights_.controls.size(), glm::vec3(0.0f));
+  Jaw j;
+  j.hinge = jaw_hinge_;
+  j.rotation = glm::mat3(glm::rotate(glm::mat4(1.0f), jaw_angle, glm::vec3(1, 0, 0)));
+  j.shift = chin_ + chin_d - (jaw_hinge_ + j.rotation * (chin_ - jaw_hinge_));
+  return j;
+}
+
+void Deformer::control_displacements(const FacePose& pose, const Jaw& jaw, std::vector<glm::vec3>& control_d) const {
+  control_d.assign(weights_.controls.size(), glm::vec3(0.0f));
   for (size_t c = 0; c < control_d.size(); ++c) {
     if (control_fdp_[c] < 0) continue;
     const glm::vec3 on_jaw = control_jaw_[c] * (jaw(control_neutral_[c]) - control_neutral_[c]);
@@ -247,38 +252,73 @@ const model::Head& Deformer::deform(const FacePose& pose) {
                        ? glm::vec3(0.0f)
                        : pose.fdp_displacement_m[static_cast<size_t>(control_fdp_[c])] - on_jaw;
   }
+}
+
+glm::vec3 Deformer::skin_displacement(size_t v, const std::vector<glm::vec3>& control_d, const Jaw& jaw) const {
+  const glm::vec3 p0 = neutral_.part(Part::Skin).mesh.positions[v];
+  glm::vec3 d = jaw_follow_[v] > 0.0f ? jaw_follow_[v] * (jaw(p0) - p0) : glm::vec3(0.0f);
+  for (uint32_t k = weights_.offsets[v]; k < weights_.offsets[v + 1]; ++k) d += weights_.weight[k] * control_d[weights_.control[k]];
+  return d;
+}
+
+Deformer::LidClosure Deformer::lid_closure(int eye, const FacePose& pose, float corner_lo_dy, float corner_hi_dy) const {
+  const EyeLids& el = lids_[eye];
+  LidClosure c;
+  // The corners' own motion (a smile, a squint) is the base the lids close from.
+  c.base_lo = corner_lo_dy;
+  c.base_hi = corner_hi_dy;
+  const float base_centre = glm::mix(c.base_lo, c.base_hi, el.centre_t);
+  for (int which = 0; which < 2; ++which) {
+    const Lid& lid = which == 0 ? el.upper : el.lower;
+    const float dy = pose.fdp_displacement_m[static_cast<size_t>(lid.centre_fdp)].y - base_centre;
+    c.f[which] = std::clamp(lid.sign * dy / el.centre_gap_m, -1.0f, 1.0f);
+  }
+  if (c.f[0] + c.f[1] > 1.0f) {  // the rims meet, never cross
+    const float scale = 1.0f / (c.f[0] + c.f[1]);
+    c.f[0] *= scale;
+    c.f[1] *= scale;
+  }
+  // Shut, the upper rim tucks kLidOverlap_m past the lower one: the two rims are
+  // sampled at different x, so meeting exactly would leave hairline cracks.
+  c.tuck = kLidOverlap_m * smoothstep(0.9f, 1.0f, c.f[0] + c.f[1]);
+  c.shut = std::clamp(c.f[0] + c.f[1], 0.0f, 1.0f);
+  return c;
+}
+
+float Deformer::lid_target(const Lid& lid, const LidVertex& lv, const LidClosure& c, int which) {
+  return glm::mix(c.base_lo, c.base_hi, lv.across) + lid.sign * c.f[which] * lv.gap_m -
+         (which == 0 ? c.tuck : 0.0f) * tuck_share(lv);
+}
+
+float Deformer::tuck_share(const LidVertex& lv) { return std::min(1.0f, lv.gap_m / kLidOverlap_m); }
+
+glm::mat3 Deformer::eye_turn(glm::vec2 yaw_pitch_rad) {
+  return glm::mat3_cast(glm::angleAxis(yaw_pitch_rad.x, glm::vec3(0, 1, 0)) * glm::angleAxis(yaw_pitch_rad.y, glm::vec3(1, 0, 0)));
+}
+
+float Deformer::cavity_floor(glm::vec3 p0) const {
+  return smoothstep(cavity_mid_y_ + 0.5f * cavity_half_height_, cavity_mid_y_ - 0.5f * cavity_half_height_, p0.y);
+}
+
+glm::quat Deformer::head_rotation(const FacePose& pose) { return rotation_yaw_pitch_roll(pose.head_rotation_rad); }
+
+const model::Head& Deformer::deform(const FacePose& pose) {
+  // 1. The jaw.
+  const Jaw jaw = jaw_motion(pose);
+  // 2. Skin from the controls, on the jaw where J says.
+  control_displacements(pose, jaw, control_d_);
   const auto& skin0 = neutral_.part(Part::Skin).mesh.positions;
   auto& skin = posed_.part(Part::Skin).mesh;
-  for (size_t v = 0; v < skin0.size(); ++v) {
-    glm::vec3 d = jaw_follow_[v] > 0.0f ? jaw_follow_[v] * (jaw(skin0[v]) - skin0[v]) : glm::vec3(0.0f);
-    for (uint32_t k = weights_.offsets[v]; k < weights_.offsets[v + 1]; ++k) d += weights_.weight[k] * control_d[weights_.control[k]];
-    skin.positions[v] = skin0[v] + d;
-  }
+  for (size_t v = 0; v < skin0.size(); ++v) skin.positions[v] = skin0[v] + skin_displacement(v, control_d_, jaw);
   // 3. Lids close by the local gap (see the header), then slide over the eyeballs,
   // never through them.
   float shut[2] = {0.0f, 0.0f};  // per eye, how far its lids are closed (0..1)
   for (int eye = 0; eye < 2; ++eye) {
     const EyeLids& el = lids_[eye];
     if (el.upper.vertices.empty() || el.lower.vertices.empty()) continue;
-    // The corners' own motion (a smile, a squint) is the base the lids close from.
-    const float base_lo = skin.positions[el.corner_lo].y - skin0[el.corner_lo].y;
-    const float base_hi = skin.positions[el.corner_hi].y - skin0[el.corner_hi].y;
-    const float base_centre = glm::mix(base_lo, base_hi, el.centre_t);
-    float f[2];
-    for (int which = 0; which < 2; ++which) {
-      const Lid& lid = which == 0 ? el.upper : el.lower;
-      const float dy = pose.fdp_displacement_m[static_cast<size_t>(lid.centre_fdp)].y - base_centre;
-      f[which] = std::clamp(lid.sign * dy / el.centre_gap_m, -1.0f, 1.0f);
-    }
-    if (f[0] + f[1] > 1.0f) {  // the rims meet, never cross
-      const float scale = 1.0f / (f[0] + f[1]);
-      f[0] *= scale;
-      f[1] *= scale;
-    }
-    // Shut, the upper rim tucks kLidOverlap_m past the lower one: the two rims are
-    // sampled at different x, so meeting exactly would leave hairline cracks.
-    const float tuck = kLidOverlap_m * smoothstep(0.9f, 1.0f, f[0] + f[1]);
-    shut[eye] = std::clamp(f[0] + f[1], 0.0f, 1.0f);
+    const LidClosure c = lid_closure(eye, pose, skin.positions[el.corner_lo].y - skin0[el.corner_lo].y,
+                                     skin.positions[el.corner_hi].y - skin0[el.corner_hi].y);
+    shut[eye] = c.shut;
     for (int which = 0; which < 2; ++which) {
       const Lid& lid = which == 0 ? el.upper : el.lower;
       // All corrections from the rim as the weights left it, then applied.
@@ -286,9 +326,7 @@ const model::Head& Deformer::deform(const FacePose& pose) {
       for (size_t i = 0; i < lid.vertices.size(); ++i) {
         const LidVertex& lv = lid.vertices[i];
         const float rim_dy = glm::mix(skin.positions[lv.rim_a].y - skin0[lv.rim_a].y, skin.positions[lv.rim_b].y - skin0[lv.rim_b].y, lv.rim_t);
-        const float target = glm::mix(base_lo, base_hi, lv.across) + lid.sign * f[which] * lv.gap_m +
-                             (which == 0 ? -tuck * std::min(1.0f, lv.gap_m / kLidOverlap_m) : 0.0f);
-        lid_rim_dy_[i] = lv.follow * (target - rim_dy);
+        lid_rim_dy_[i] = lv.follow * (lid_target(lid, lv, c, which) - rim_dy);
       }
       for (size_t i = 0; i < lid.vertices.size(); ++i) skin.positions[lid.vertices[i].vertex].y += lid_rim_dy_[i];
     }
@@ -306,23 +344,21 @@ const model::Head& Deformer::deform(const FacePose& pose) {
     auto& m = posed_.part(part).mesh;
     for (size_t v = 0; v < m0.positions.size(); ++v) {
       m.positions[v] = jaw(m0.positions[v]);
-      m.normals[v] = jaw_rotation * m0.normals[v];
+      m.normals[v] = jaw.rotation * m0.normals[v];
     }
   }
   {
     const auto& m0 = neutral_.part(Part::MouthCavity).mesh;
     auto& m = posed_.part(Part::MouthCavity).mesh;
     for (size_t v = 0; v < m0.positions.size(); ++v) {
-      const float floor = smoothstep(cavity_mid_y_ + 0.5f * cavity_half_height_, cavity_mid_y_ - 0.5f * cavity_half_height_,
-                                     m0.positions[v].y);
-      m.positions[v] = glm::mix(m0.positions[v], jaw(m0.positions[v]), floor);
+      m.positions[v] = glm::mix(m0.positions[v], jaw(m0.positions[v]), cavity_floor(m0.positions[v]));
     }
     model::compute_normals(m, false);
   }
   // 5. Eyeballs turn about their centres (yaw about +y, then pitch about +x).
   for (int eye = 0; eye < 2; ++eye) {
     const glm::vec2 angles = eye == 0 ? pose.left_eye_rad : pose.right_eye_rad;
-    const glm::mat3 turn = glm::mat3_cast(glm::angleAxis(angles.x, glm::vec3(0, 1, 0)) * glm::angleAxis(angles.y, glm::vec3(1, 0, 0)));
+    const glm::mat3 turn = eye_turn(angles);
     const Part part = eye == 0 ? Part::LeftEye : Part::RightEye;
     const auto& m0 = neutral_.part(part).mesh;
     auto& m = posed_.part(part).mesh;
@@ -335,7 +371,7 @@ const model::Head& Deformer::deform(const FacePose& pose) {
   posed_.part(Part::UpperTeeth).mesh.positions = neutral_.part(Part::UpperTeeth).mesh.positions;
   posed_.part(Part::UpperTeeth).mesh.normals = neutral_.part(Part::UpperTeeth).mesh.normals;
   // 6. The head turns about the top of the spine, the neck blending it out.
-  const glm::quat head = rotation_yaw_pitch_roll(pose.head_rotation_rad);
+  const glm::quat head = head_rotation(pose);
   const bool turned = glm::angle(head) > 1e-7f;
   if (turned) {
     const glm::mat3 full = glm::mat3_cast(head);

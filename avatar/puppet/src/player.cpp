@@ -11,6 +11,7 @@
 #include "faceover/model/texture.h"
 #include "faceover/model/view.h"
 #include "faceover/puppet/deformer.h"
+#include "faceover/puppet/gpu_deformation.h"
 #include "faceover/support/error.h"
 
 namespace faceover::puppet {
@@ -93,6 +94,8 @@ std::vector<PlayedFrame> play_fap(const model::AvatarPackage& package, const std
                             render::TargetOptions{options.supersample, render::Antialiasing::Multisample,
                                                   render::Precision::Float32});
   model::AvatarView view(renderer, deformer.posed());
+  std::optional<GpuDeformation> gpu;
+  if (options.deform == DeformPath::Gpu) gpu.emplace(deformer, renderer);
   float height = (head.y_max - head.y_min) * 1.15f;
   glm::vec3 target(0.0f, 0.5f * (head.y_min + head.y_max), 0.0f);
   if (options.close_up_fdp) {
@@ -111,8 +114,15 @@ std::vector<PlayedFrame> play_fap(const model::AvatarPackage& package, const std
   std::filesystem::create_directories(out_dir);
   std::vector<PlayedFrame> played;
   for (size_t i = 0; i < fap.frames.size(); ++i) {
-    deformer.deform(pose_from_faps(fap.frames[i], deformer.fapu()));
-    const ImageRGBA frame = view.render(camera, glm::mat4(1.0f), options.lighting);
+    const FacePose pose = pose_from_faps(fap.frames[i], deformer.fapu());
+    ImageRGBA frame;
+    if (gpu) {
+      gpu->update(pose);
+      frame = renderer.render(gpu->draw_items(view), camera, glm::vec4(0.0f), options.lighting);
+    } else {
+      deformer.deform(pose);
+      frame = view.render(camera, glm::mat4(1.0f), options.lighting);
+    }
     PlayedFrame p;
     p.index = static_cast<int>(i);
     p.timecode = timecodes[i];

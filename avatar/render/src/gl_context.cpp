@@ -102,12 +102,13 @@ bool GlContext::try_make_current() const {
   return context_ != EGL_NO_CONTEXT && eglMakeCurrent(display_, surface_, surface_, context_);
 }
 
-GLuint link_program(const char* vertex_source, const char* fragment_source) {
+GLuint link_program(const char* vertex_source, const char* fragment_source, const char* feedback_varying) {
   const GLuint vs = compile(GL_VERTEX_SHADER, vertex_source);
   const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment_source);
   const GLuint program = glCreateProgram();
   glAttachShader(program, vs);
   glAttachShader(program, fs);
+  if (feedback_varying) glTransformFeedbackVaryings(program, 1, &feedback_varying, GL_INTERLEAVED_ATTRIBS);
   glLinkProgram(program);
   glDeleteShader(vs);
   glDeleteShader(fs);

@@ -28,8 +28,9 @@ class GlContext {
   EGLSurface surface_ = EGL_NO_SURFACE;  // only for the pbuffer fallback
 };
 
-/// Compiles and links a program; throws faceover::Error with the driver's log.
-GLuint link_program(const char* vertex_source, const char* fragment_source);
+/// Compiles and links a program; throws faceover::Error with the driver's log. With
+/// `feedback_varying`, that vertex output is captured by transform feedback.
+GLuint link_program(const char* vertex_source, const char* fragment_source, const char* feedback_varying = nullptr);
 
 /// Throws faceover::Error naming `what` when glGetError reports an error.
 void check_gl(const char* what);

@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "faceover/support/error.h"
+#include "face_deform_draw.h"
 #include "gl_context.h"
 
 namespace faceover::render {
@@ -100,7 +101,10 @@ void main() {
 }
 )";
 
-const char* kFragmentShader = R"(#version 300 es
+}  // namespace
+
+// Shared with the vertex-shader deformation (face_deform.cpp): the same shading.
+const char* const kFragmentShader = R"(#version 300 es
 precision highp float;
 in vec3 v_nrm;
 in vec2 v_uv;
@@ -126,6 +130,8 @@ void main() {
 }
 )";
 
+namespace {
+
 // The silhouette pass: where any drawn triangle covers a sample, nothing else.
 const char* kCoverageVertexShader = R"(#version 300 es
 layout(location = 0) in vec3 a_pos;
@@ -133,11 +139,15 @@ uniform mat4 u_mvp;
 void main() { gl_Position = u_mvp * vec4(a_pos, 1.0); }
 )";
 
-const char* kCoverageFragmentShader = R"(#version 300 es
+}  // namespace
+
+const char* const kCoverageFragmentShader = R"(#version 300 es
 precision mediump float;
 out vec4 o_colour;
 void main() { o_colour = vec4(1.0); }
 )";
+
+namespace {
 
 }  // namespace
 
@@ -305,6 +315,8 @@ int Renderer::width_px() const { return impl_->width; }
 RenderTimes Renderer::last_times() const { return impl_->times; }
 int Renderer::samples() const { return impl_->samples; }
 int Renderer::height_px() const { return impl_->height; }
+
+void Renderer::make_current() const { impl_->context.make_current(); }
 
 std::string Renderer::gl_renderer() const {
   impl_->context.make_current();
@@ -503,13 +515,20 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, tex);
 
-    attrib(0, d.vbo[0], m.positions.data(), m.positions.size(), 3, glm::vec4(0));
-    attrib(1, d.vbo[1], m.normals.data(), m.normals.size(), 3, glm::vec4(0, 0, 1, 0));
-    attrib(2, d.vbo[2], m.uvs.data(), m.uvs.size(), 2, glm::vec4(0));
-    attrib(3, d.vbo[3], m.colours.data(), m.colours.size(), 4, glm::vec4(1));
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, d.ibo);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(uint32_t)),
-                 indices.data(), GL_STREAM_DRAW);
+    if (it.deformed) {
+      if (!it.deform_state) throw Error("render: draw item " + std::to_string(k) + " is deformed but has no deform state");
+      if (it.deformed->vertex_count() != m.positions.size())
+        throw Error("render: draw item " + std::to_string(k) + ": its deformed mesh has " +
+                    std::to_string(it.deformed->vertex_count()) + " vertices, its mesh " + std::to_string(m.positions.size()));
+    } else {
+      attrib(0, d.vbo[0], m.positions.data(), m.positions.size(), 3, glm::vec4(0));
+      attrib(1, d.vbo[1], m.normals.data(), m.normals.size(), 3, glm::vec4(0, 0, 1, 0));
+      attrib(2, d.vbo[2], m.uvs.data(), m.uvs.size(), 2, glm::vec4(0));
+      attrib(3, d.vbo[3], m.colours.data(), m.colours.size(), 4, glm::vec4(1));
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, d.ibo);
+      glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(uint32_t)),
+                   indices.data(), GL_STREAM_DRAW);
+    }
 
     if (it.depth_test) glEnable(GL_DEPTH_TEST); else glDisable(GL_DEPTH_TEST);
     if (it.cull_back_faces) glEnable(GL_CULL_FACE); else glDisable(GL_CULL_FACE);
@@ -517,6 +536,15 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
     if (it.blend == Blend::Opaque) glDisable(GL_BLEND); else glEnable(GL_BLEND);
     if (it.blend == Blend::Additive) glBlendFunc(GL_ONE, GL_ONE);
     else glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    if (it.deformed) {
+      DeformDraw::draw(*it.deformed, *it.deform_state,
+                       DrawUniforms{mvp, nmat, tex != 0, it.shading == Shading::Lambert, key_dir, lighting.key.colour,
+                                    fill_dir, lighting.fill.colour, lighting.ambient},
+                       it.indices, false);
+      glUseProgram(d.program);
+      glBindVertexArray(d.vao);
+      continue;
+    }
     glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices.size()), GL_UNSIGNED_INT, nullptr);
   }
   if (d.silhouette()) {
@@ -540,6 +568,14 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
       }
       if (indices.empty()) continue;
       const glm::mat4 mvp = camera.projection * camera.view * it.model;
+      if (it.deformed) {
+        if (it.cull_back_faces) glEnable(GL_CULL_FACE); else glDisable(GL_CULL_FACE);
+        DeformDraw::draw(*it.deformed, *it.deform_state, DrawUniforms{mvp},
+                         it.coverage_indices ? it.coverage_indices : it.indices, true);
+        glUseProgram(d.cov_program);
+        glBindVertexArray(d.vao);
+        continue;
+      }
       glUniformMatrix4fv(d.cov_u_mvp, 1, GL_FALSE, glm::value_ptr(mvp));
       attrib(0, d.vbo[0], it.mesh->positions.data(), it.mesh->positions.size(), 3, glm::vec4(0));
       glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, d.ibo);

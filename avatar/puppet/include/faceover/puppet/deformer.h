@@ -100,6 +100,33 @@ class Deformer {
   };
   void build_lids();
 
+  /// The jaw's rigid motion this tick: p -> hinge + rotation (p - hinge) + shift.
+  struct Jaw {
+    glm::vec3 hinge{0.0f};
+    glm::mat3 rotation{1.0f};
+    glm::vec3 shift{0.0f};
+    glm::vec3 operator()(glm::vec3 p) const { return hinge + rotation * (p - hinge) + shift; }
+  };
+  /// How far one eye's lids close this tick (see the header).
+  struct LidClosure {
+    float f[2] = {0, 0};           // upper, lower: fraction of the centre gap
+    float tuck = 0;                // how far the shut upper rim tucks past the lower
+    float shut = 0;                // f_upper + f_lower, 0..1
+    float base_lo = 0, base_hi = 0;  // the corners' own y motion
+  };
+  [[nodiscard]] Jaw jaw_motion(const FacePose& pose) const;
+  void control_displacements(const FacePose& pose, const Jaw& jaw, std::vector<glm::vec3>& control_d) const;
+  /// Skin vertex v's displacement from the controls and the jaw field (step 2).
+  [[nodiscard]] glm::vec3 skin_displacement(size_t v, const std::vector<glm::vec3>& control_d, const Jaw& jaw) const;
+  [[nodiscard]] LidClosure lid_closure(int eye, const FacePose& pose, float corner_lo_dy, float corner_hi_dy) const;
+  static float lid_target(const Lid& lid, const LidVertex& lv, const LidClosure& c, int which);
+  static float tuck_share(const LidVertex& lv);
+  static glm::quat head_rotation(const FacePose& pose);
+  static glm::mat3 eye_turn(glm::vec2 yaw_pitch_rad);
+  /// How much of the jaw's motion a mouth-cavity vertex takes (its floor 1, its roof 0).
+  [[nodiscard]] float cavity_floor(glm::vec3 p0) const;
+  friend class GpuDeformation;
+
   struct NearEye {
     uint32_t vertex;
     int eye;             // 0 left, 1 right
@@ -121,6 +148,7 @@ class Deformer {
   std::vector<NearEye> near_eye_;
   EyeLids lids_[2];
   std::vector<float> lid_rim_dy_;  // scratch of deform()
+  std::vector<glm::vec3> control_d_;  // scratch of deform()
   std::vector<std::vector<uint32_t>> weld_groups_;  // skin vertices sharing a normal
   glm::vec3 eye_centre_[2]{};
   float eye_radius_[2]{};

@@ -3,7 +3,8 @@
 // e.g. Xface's) rendered frame by frame onto an avatar package, to EXR with timecode.
 // The path for post-production and for checking a FAP stream without a camera.
 //
-// Each frame: pose_from_faps (standard FAPs in the avatar's FAPU) -> Deformer ->
+// Each frame: pose_from_faps (standard FAPs in the avatar's FAPU) -> Deformer (or the
+// vertex shader's GpuDeformation, PlayerOptions::deform) ->
 // AvatarView with the same render::Lighting and antialiasing the live layer uses ->
 // DIR/frame_NNNNNN.exr: RGBA half, premultiplied scene-linear in the working space,
 // "faceover/colourSpace" naming it, timeCode + framesPerSecond from the timecode
@@ -27,6 +28,7 @@
 
 #include "faceover/anim/fap_file.h"
 #include "faceover/model/package.h"
+#include "faceover/puppet/gpu_deformation.h"
 #include "faceover/puppet/weights.h"
 #include "faceover/render/renderer.h"
 #include "faceover/support/timecode.h"
@@ -40,6 +42,8 @@ struct PlayerOptions {
   /// default: 4 samples per pixel).
   int supersample = 2;
   WeightMethod method = kDefaultWeightMethod;
+  /// Where the vertices are posed (gpu_deformation.h): the CPU deformer or the vertex shader.
+  DeformPath deform = kDefaultDeformPath;
   render::Lighting lighting;            ///< studio defaults
   std::string ocio_config;              ///< "" = $OCIO or the default config
   std::string working_space;            ///< "" = the config's scene_linear

@@ -62,6 +62,9 @@
 
 namespace faceover::render {
 
+class DeformedMesh;
+struct DeformState;
+
 /// The glm view of one pixel of a faceover::ImageRGBA.
 inline glm::vec4 to_vec4(PixelRGBA p) { return {p.r, p.g, p.b, p.a}; }
 inline PixelRGBA to_pixel(glm::vec4 v) { return {v.r, v.g, v.b, v.a}; }
@@ -178,6 +181,11 @@ struct DrawItem {
   /// instead of all of them: a band along the outline (render/silhouette.h), enough
   /// for every pixel within about a pixel of it. Must stay valid during render().
   const std::vector<uint32_t>* coverage_indices = nullptr;
+  /// When set, the vertices are posed in the vertex shader (render/face_deform.h) from
+  /// its buffers, uploaded once, and `deform_state`; `mesh` is then the neutral mesh it
+  /// was made from (checked, never uploaded). Both must stay valid during render().
+  const DeformedMesh* deformed = nullptr;
+  const DeformState* deform_state = nullptr;
 };
 
 class Renderer {
@@ -193,6 +201,9 @@ class Renderer {
 
   [[nodiscard]] int width_px() const;
   [[nodiscard]] int height_px() const;
+  /// Makes this renderer's context current on the calling thread: for objects that own
+  /// GL resources in it (render/face_deform.h).
+  void make_current() const;
   /// The GL_RENDERER string (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)").
   [[nodiscard]] std::string gl_renderer() const;
 
