@@ -132,7 +132,8 @@ BENCHMARK(BM_RenderFrame)
 // Deformation + upload + draw + readback per tick, by path (1 CPU: Deformer::deform,
 // positions and normals uploaded every draw; 2 GPU: GpuDeformation::update, uniforms
 // only, the vertex shader poses the static buffers), in one run, at 720p and 1080p with
-// the player's GL 4x multisampling into RGBA16F (antialias 2) and without (1). deform_us
+// the player's GL 4x multisampling into RGBA16F (antialias 2) and without (1), and at
+// the live layer's size (a 360 px box: the head a third of a 1080p frame high). deform_us
 // is the CPU step alone (Deformer::deform or GpuDeformation::update); draw_us the
 // renderer's draw stage (uploads, vertex and fragment work until glFinish).
 void BM_DeformAndDraw(benchmark::State& state) {
@@ -167,6 +168,7 @@ void BM_DeformAndDraw(benchmark::State& state) {
   state.SetLabel(puppet::deform_path_name(path));
 }
 BENCHMARK(BM_DeformAndDraw)
+    ->Args({360, 360, 2, 1})->Args({360, 360, 2, 2})
     ->Args({1280, 720, 1, 1})->Args({1280, 720, 1, 2})->Args({1280, 720, 2, 1})->Args({1280, 720, 2, 2})
     ->Args({1920, 1080, 1, 1})->Args({1920, 1080, 1, 2})->Args({1920, 1080, 2, 1})->Args({1920, 1080, 2, 2})
     ->MinTime(2.0)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -42,6 +42,8 @@ TEST(FaceoverAvatarCli, UsageErrorsExitTwo) {
   EXPECT_EQ(run("build --front a.jpg", &out), 2);
   EXPECT_NE(out.find("--side"), std::string::npos) << out;
   EXPECT_EQ(run("preview /tmp --png x.png --views 0", &out), 2);
+  EXPECT_EQ(run("animate /tmp --fap x.fap --out y --deform vulkan", &out), 2);
+  EXPECT_NE(out.find("--deform must be cpu or gpu"), std::string::npos) << out;
 }
 
 TEST(FaceoverAvatarCli, BuildsFromPhotoFilesThenPreviews) {
