@@ -165,6 +165,10 @@ void BM_DeformAndDraw(benchmark::State& state) {
   state.counters["all_threads_cpu_us"] = (process_cpu_us() - cpu0) / n;
   state.counters["deform_us"] = deform / n;
   state.counters["draw_us"] = draw / n;
+  if (gpu) {
+    state.counters["controls"] = static_cast<double>(gpu->state().control_d.size());
+    state.counters["rim_slots"] = static_cast<double>(gpu->state().rim_dy.size());
+  }
   state.SetLabel(puppet::deform_path_name(path));
 }
 BENCHMARK(BM_DeformAndDraw)
