@@ -53,6 +53,13 @@ faceover_test(plugin_face_loss_test SOURCES face_loss_test.cpp LIBS faceover::ab
 add_dependencies(plugin_face_loss_test faceover_plugin)
 target_compile_definitions(plugin_face_loss_test PRIVATE FACEOVER_PLUGIN_PATH="$<TARGET_FILE:faceover_plugin>")
 
+# Follow mode: the avatar moves with the tracked head (a clip of cap12's first frame slid
+# across the camera image), and stays put without it.
+faceover_test(plugin_follow_mode_test SOURCES follow_mode_test.cpp LIBS faceover::abi ${OpenCV_LIBS} ${CMAKE_DL_LIBS}
+  PROPERTIES FIXTURES_REQUIRED test_footage)
+add_dependencies(plugin_follow_mode_test faceover_plugin)
+target_compile_definitions(plugin_follow_mode_test PRIVATE FACEOVER_PLUGIN_PATH="$<TARGET_FILE:faceover_plugin>")
+
 # Faults an operator meets (issue 15): camera loss on a real GigE link, files that end or
 # vanish, a studio OCIO config, unwritable recordings. The GigE tests hold the GVCP lock.
 faceover_test(plugin_faults_test SOURCES faults_test.cpp LIBS faceover::abi faceover::model faceover::puppet opencv_core opencv_imgcodecs ${CMAKE_DL_LIBS}
