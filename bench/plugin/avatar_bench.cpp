@@ -129,6 +129,11 @@ BENCHMARK(BM_AvatarStages)
     ->Args({1280, 720, VSP_PIX_RGBA16F, 1, 0, 1, 3})
     ->Args({1920, 1080, VSP_PIX_RGBA16F, 2, 0, 1, 3})
     ->Args({1920, 1080, VSP_PIX_RGBA16F, 2, 0, 1, 2})
+    // The default (head 40 % of the frame height) at a half and a quarter of the height:
+    // a quarter and a sixteenth of the pixels, the same triangles (per-pixel or
+    // per-triangle cost?).
+    ->Args({1920, 1080, VSP_PIX_RGBA16F, 2, 20, 1, 3})
+    ->Args({1920, 1080, VSP_PIX_RGBA16F, 2, 10, 1, 3})
     ->Args({1920, 1080, VSP_PIX_RGBA32F, 2, 0, 1, 3})
     ->Args({1920, 1080, VSP_PIX_RGBA16F, 1, 0, 1, 3})
     ->Args({1920, 1080, VSP_PIX_RGBA16F, 1, 0, 0, 3})
