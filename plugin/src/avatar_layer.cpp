@@ -233,11 +233,16 @@ struct AvatarLayer::Slot {
   std::unique_ptr<State> state = std::make_unique<State>();
   bool releasing = false;
 
-  // Releases the GL objects on the slot's thread and joins it; never throws.
+  // Releases the GL objects on the slot's thread and joins it; never throws. A failed
+  // warm-up not yet reported is rethrown by the first run() (and dropped: promote()
+  // reports failures); the second releases what it left.
   ~Slot() {
-    try {
-      thread->run([s = state.get()] { s->release(); });
-    } catch (...) {  // a failed warm-up is rethrown here; nothing left to release
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      try {
+        thread->run([s = state.get()] { s->release(); });
+        break;
+      } catch (...) {
+      }
     }
     thread.reset();
   }

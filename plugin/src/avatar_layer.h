@@ -110,8 +110,8 @@ class AvatarLayer {
   AvatarLayer& operator=(const AvatarLayer&) = delete;
 
   /// True once an avatar is warm (render() then draws it); false while the first one
-  /// is still loading and warming up (a live host does not wait for it). Throws
-  /// faceover::Error when the first avatar failed to load or warm up.
+  /// is still loading and warming up (a live host does not wait for it), and for good
+  /// when it failed to (take_warm_up_error() says why).
   [[nodiscard]] bool ready();
   /// The antialiasing method of later renders (default Antialiasing::Silhouette; the
   /// `antialias` setting is its samples per axis). For bench_plugin's comparisons;
@@ -124,8 +124,8 @@ class AvatarLayer {
   /// (placement, extra rotation, lighting, antialiasing); waits for the render thread.
   /// With WarmUpWait::Never and nothing warm yet the tile is empty (asset == nullptr).
   AvatarTile render(const anim::FapFrame& frame, const Settings& settings, glm::vec2 follow_offset_es);
-  /// The reason a later avatar or target failed to warm up (the one on air stays), once;
-  /// empty when nothing failed since the last call.
+  /// The reason an avatar or target failed to load or warm up (any avatar on air
+  /// stays), once; empty when nothing failed since the last call.
   std::string take_warm_up_error();
   /// How many warm-ups have finished (for tests and the debug log).
   [[nodiscard]] uint64_t warm_ups() const { return warm_ups_; }
