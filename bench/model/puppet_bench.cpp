@@ -31,6 +31,14 @@ const model::Head& head() {
   return h;
 }
 
+// The whole generic head filling the frame's height, as both render benches draw it.
+render::Camera whole_head_camera(int w, int h) {
+  const float height = (head().y_max - head().y_min) * 1.15f;
+  const glm::vec3 target(0.0f, 0.5f * (head().y_min + head().y_max), 0.0f);
+  return render::Camera::perspective(target + glm::vec3(0, 0, 1), target, {0, 1, 0}, 2 * std::atan(height / 2),
+                                     static_cast<float>(w) / static_cast<float>(h), 0.1f, 5.0f);
+}
+
 const puppet::PuppetryWeights& weights(puppet::WeightMethod method) {
   static const puppet::PuppetryWeights bary = [] {
     puppet::WeightOptions o;
@@ -101,10 +109,7 @@ void BM_RenderFrame(benchmark::State& state) {
   puppet::Deformer deformer(head(), weights(puppet::WeightMethod::Smooth));
   render::Renderer renderer(w, h, options);
   model::AvatarView view(renderer, deformer.posed());
-  const float height = (head().y_max - head().y_min) * 1.15f;
-  const glm::vec3 target(0.0f, 0.5f * (head().y_min + head().y_max), 0.0f);
-  const auto camera = render::Camera::perspective(target + glm::vec3(0, 0, 1), target, {0, 1, 0}, 2 * std::atan(height / 2),
-                                                  static_cast<float>(w) / static_cast<float>(h), 0.1f, 5.0f);
+  const auto camera = whole_head_camera(w, h);
   const render::Lighting lighting;
   int tick = 0;
   double draw = 0, resolve = 0, readback = 0;
@@ -144,10 +149,7 @@ void BM_DeformAndDraw(benchmark::State& state) {
   model::AvatarView view(renderer, deformer.posed());
   std::optional<puppet::GpuDeformation> gpu;
   if (path == puppet::DeformPath::Gpu) gpu.emplace(deformer, renderer);
-  const float height = (head().y_max - head().y_min) * 1.15f;
-  const glm::vec3 target(0.0f, 0.5f * (head().y_min + head().y_max), 0.0f);
-  const auto camera = render::Camera::perspective(target + glm::vec3(0, 0, 1), target, {0, 1, 0}, 2 * std::atan(height / 2),
-                                                  static_cast<float>(w) / static_cast<float>(h), 0.1f, 5.0f);
+  const auto camera = whole_head_camera(w, h);
   const render::Lighting lighting;
   int tick = 0;
   double deform = 0, draw = 0;
