@@ -13,6 +13,7 @@
 #include "faceover/model/texture.h"
 #include "faceover/mpeg4/fdp.h"
 #include "faceover/support/atomic_file.h"
+#include "faceover/support/read_file.h"
 #include "faceover/support/error.h"
 
 namespace faceover::model {
@@ -170,14 +171,7 @@ void write_package(const std::filesystem::path& dir, const Head& head, const Pac
 
 PackageFiles PackageFiles::disk() {
   PackageFiles f;
-  f.read = [](const std::filesystem::path& p) -> std::optional<std::string> {
-    std::ifstream in(p, std::ios::binary);
-    if (!in) return std::nullopt;
-    std::stringstream ss;
-    ss << in.rdbuf();
-    if (in.bad()) return std::nullopt;
-    return ss.str();
-  };
+  f.read = read_file_bytes;
   f.exists = [](const std::filesystem::path& p) { return std::filesystem::exists(p); };
   return f;
 }

@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "faceover/support/atomic_file.h"
+#include "faceover/support/read_file.h"
 #include "faceover/support/error.h"
 
 namespace faceover::tracker {
@@ -47,21 +48,12 @@ cv::Mat read_png(const fs::path& p, const fs::path& profile, const ActorProfile:
   return img;
 }
 
-std::optional<std::string> read_disk_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return std::nullopt;
-  return ss.str();
-}
-
 }  // namespace
 
 ActorProfile ActorProfile::load(const fs::path& path) {
-  const std::optional<std::string> text = read_disk_file(path);
+  const std::optional<std::string> text = read_file_bytes(path);
   if (!text) fail(path, "cannot open for reading");
-  return parse(*text, path, read_disk_file);
+  return parse(*text, path, read_file_bytes);
 }
 
 ActorProfile ActorProfile::parse(std::string_view text, const fs::path& path, const ReadFile& read_file) {
