@@ -51,7 +51,7 @@ void BM_AvatarStages(benchmark::State& state) {
   faceover::anim::FapFrame frame;
   frame.fap[47] = 3000;  // a little pitch and yaw, as a live head has
   frame.fap[48] = -5000;
-  double render = 0, draw = 0, resolve = 0, readback = 0, scan = 0, write = 0, clear = 0, deform = 0, covered = 0;
+  double coverage_tris = 0, render = 0, draw = 0, resolve = 0, readback = 0, scan = 0, write = 0, clear = 0, deform = 0, covered = 0;
   (void)avatar.render(frame, settings, {});  // load and open the context outside the timing
   const double cpu0 = process_cpu_us();
   for (auto _ : state) {
@@ -73,6 +73,7 @@ void BM_AvatarStages(benchmark::State& state) {
     resolve += tile.times.resolve_us;
     readback += tile.times.readback_us;
     scan += tile.times.scan_us;
+    coverage_tris += static_cast<double>(tile.times.coverage_triangles);
     covered += static_cast<double>(layer.data_width) * layer.data_height / (static_cast<double>(w) * h);
     benchmark::DoNotOptimize(pixels.data());
   }
@@ -87,6 +88,7 @@ void BM_AvatarStages(benchmark::State& state) {
   state.counters["write_us"] = write / n;
   state.counters["clear_us"] = clear / n;
   state.counters["window_frac"] = covered / n;
+  state.counters["coverage_triangles"] = coverage_tris / n;
   const auto asset = load_avatar("", "faceover://default", "", "");
   state.counters["live_triangles"] = static_cast<double>(asset->live_triangles);
   state.counters["triangles"] = static_cast<double>(asset->triangles);

@@ -209,6 +209,7 @@ struct AvatarLayer::State {
     tile.times.draw_us = rt.draw_us;
     tile.times.resolve_us = rt.resolve_us;
     tile.times.readback_us = rt.readback_us;
+    tile.times.coverage_triangles = rt.coverage_triangles;
     tile.origin = covered.tl();
   }
 

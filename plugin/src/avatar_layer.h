@@ -74,6 +74,7 @@ struct AvatarTile {
     double resolve_us = 0;   ///< the multisample resolve (glBlitFramebuffer)
     double readback_us = 0;  ///< glReadPixels of the half target and the row flip
     double scan_us = 0;      ///< finding the covered rectangle
+    size_t coverage_triangles = 0;  ///< drawn by the silhouette's coverage pass
   } times;
 };
 

@@ -434,6 +434,79 @@ void blend_edges(cv::Mat& rgba, const cv::Mat& coverage) {
   }
 }
 
+// The cells (kOutlineCell pixels square, rows bottom first as GL's) holding an outline
+// pixel of the single-sampled colour `rgba`: drawn with an undrawn 4-neighbour, or
+// undrawn with a drawn one (blend_edges reads coverage there and nowhere else).
+constexpr int kOutlineCell = 2;
+struct OutlineCells {
+  int w = 0, h = 0;  // in cells
+  std::vector<uint8_t> marked;
+  [[nodiscard]] bool any(int x0, int y0, int x1, int y1) const {
+    x0 = std::max(0, x0), y0 = std::max(0, y0), x1 = std::min(w - 1, x1), y1 = std::min(h - 1, y1);
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x)
+        if (marked[static_cast<size_t>(y) * w + x]) return true;
+    return false;
+  }
+};
+
+template <typename T>
+OutlineCells outline_cells(const cv::Mat& rgba) {
+  const int w = rgba.cols, h = rgba.rows;
+  OutlineCells cells;
+  cells.w = (w + kOutlineCell - 1) / kOutlineCell;
+  cells.h = (h + kOutlineCell - 1) / kOutlineCell;
+  cells.marked.assign(static_cast<size_t>(cells.w) * cells.h, 0);
+  std::vector<uint8_t> drawn(static_cast<size_t>(w) * h);
+  for (int y = 0; y < h; ++y) {
+    const T* row = rgba.ptr<T>(y);
+    for (int x = 0; x < w; ++x) drawn[static_cast<size_t>(y) * w + x] = static_cast<float>(row[4 * x + 3]) > 0 ? 1 : 0;
+  }
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const uint8_t d = drawn[static_cast<size_t>(y) * w + x];
+      const bool edge = (x > 0 && drawn[static_cast<size_t>(y) * w + x - 1] != d) ||
+                        (x + 1 < w && drawn[static_cast<size_t>(y) * w + x + 1] != d) ||
+                        (y > 0 && drawn[static_cast<size_t>(y - 1) * w + x] != d) ||
+                        (y + 1 < h && drawn[static_cast<size_t>(y + 1) * w + x] != d);
+      if (edge) cells.marked[static_cast<size_t>(y / kOutlineCell) * cells.w + x / kOutlineCell] = 1;
+    }
+  return cells;
+}
+
+// The triangles of `indices` whose screen bounding box (through `mvp` onto a w x h
+// viewport) touches a marked cell; a triangle with a vertex behind the eye is kept (the
+// rasteriser clips it). A triangle covering a sample of a pixel has that pixel in its
+// box, so every triangle that covers an outline pixel is kept.
+std::vector<uint32_t> near_outline(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices,
+                                   const glm::mat4& mvp, int w, int h, const OutlineCells& cells) {
+  std::vector<uint32_t> out;
+  out.reserve(indices.size() / 2);
+  const float sx = 0.5f * static_cast<float>(w) / kOutlineCell, sy = 0.5f * static_cast<float>(h) / kOutlineCell;
+  for (size_t t = 0; t + 2 < indices.size(); t += 3) {
+    float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
+    bool behind = false;
+    for (int k = 0; k < 3; ++k) {
+      const glm::vec4 c = mvp * glm::vec4(positions[indices[t + k]], 1.0f);
+      if (c.w <= 0) {
+        behind = true;
+        break;
+      }
+      const float cx = (c.x / c.w + 1.0f) * sx, cy = (c.y / c.w + 1.0f) * sy;
+      x0 = std::min(x0, cx), x1 = std::max(x1, cx), y0 = std::min(y0, cy), y1 = std::max(y1, cy);
+    }
+    // A box off the viewport covers nothing; clamp before converting to int.
+    const bool take = behind || (x1 >= 0 && y1 >= 0 && x0 < static_cast<float>(cells.w) && y0 < static_cast<float>(cells.h) &&
+                                 cells.any(static_cast<int>(std::floor(std::max(x0, 0.0f))),
+                                           static_cast<int>(std::floor(std::max(y0, 0.0f))),
+                                           static_cast<int>(std::floor(std::min(x1, static_cast<float>(cells.w)))),
+                                           static_cast<int>(std::floor(std::min(y1, static_cast<float>(cells.h))))));
+    if (take) out.insert(out.end(), indices.begin() + static_cast<std::ptrdiff_t>(t),
+                         indices.begin() + static_cast<std::ptrdiff_t>(t + 3));
+  }
+  return out;
+}
+
 void apply_silhouette_coverage(cv::Mat& rgba, const cv::Mat& coverage) {
   if (rgba.depth() == CV_16F) blend_edges<cv::float16_t>(rgba, coverage);
   else blend_edges<float>(rgba, coverage);
@@ -547,7 +620,26 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
     }
     glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices.size()), GL_UNSIGNED_INT, nullptr);
   }
+  // Silhouette: the colour is read back now, so the coverage pass can be narrowed to
+  // its outline.
+  const bool half = d.read_type == GL_HALF_FLOAT;
+  const size_t px_bytes = half ? 8 : 16;
+  auto read_colour = [&] {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, d.fbo);
+    d.readback.resize(static_cast<size_t>(w) * h * px_bytes);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glReadPixels(0, 0, w, h, GL_RGBA, d.read_type, d.readback.data());
+    check_gl("render");
+  };
+  // GL's rows are bottom first; flipped while copying out.
+  cv::Mat gl_rows;
+  d.times.coverage_triangles = 0;
   if (d.silhouette()) {
+    read_colour();
+    gl_rows = cv::Mat(h, w, half ? CV_16FC4 : CV_32FC4, d.readback.data());
+    OutlineCells cells;
+    if (d.options.coverage_at_outline_only) cells = half ? outline_cells<cv::float16_t>(gl_rows) : outline_cells<float>(gl_rows);
+    std::vector<std::vector<uint32_t>> narrowed(items.size());
     // The silhouette's coverage: the same triangles, culled the same way, with no depth
     // test (which triangle shows does not change whether a sample is covered), no
     // shading and no blending, into the 8-bit multisample target.
@@ -560,14 +652,20 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
     for (GLuint index : {1u, 2u, 3u}) glDisableVertexAttribArray(index);
     for (size_t k = 0; k < items.size(); ++k) {
       const DrawItem& it = items[k];
-      const std::vector<uint32_t>& indices = it.coverage_indices ? *it.coverage_indices : triangles(k);
+      const std::vector<uint32_t>* given = it.coverage_indices ? it.coverage_indices : &triangles(k);
       if (it.coverage_indices) {
-        if (indices.size() % 3 != 0) throw Error("render: draw item " + std::to_string(k) + ": coverage index count is not a multiple of 3");
-        for (uint32_t i : indices)
+        if (given->size() % 3 != 0) throw Error("render: draw item " + std::to_string(k) + ": coverage index count is not a multiple of 3");
+        for (uint32_t i : *given)
           if (i >= it.mesh->positions.size()) throw Error("render: draw item " + std::to_string(k) + ": coverage index out of range");
       }
-      if (indices.empty()) continue;
       const glm::mat4 mvp = camera.projection * camera.view * it.model;
+      if (d.options.coverage_at_outline_only && !it.deformed) {
+        narrowed[k] = near_outline(it.mesh->positions, *given, mvp, w, h, cells);
+        given = &narrowed[k];
+      }
+      const std::vector<uint32_t>& indices = *given;
+      if (indices.empty()) continue;
+      d.times.coverage_triangles += indices.size() / 3;
       if (it.deformed) {
         if (it.cull_back_faces) glEnable(GL_CULL_FACE); else glDisable(GL_CULL_FACE);
         DeformDraw::draw(*it.deformed, *it.deform_state, DrawUniforms{mvp},
@@ -597,17 +695,10 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
     glFinish();
   }
   const auto t2 = Clock::now();
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, d.fbo);
-  const bool half = d.read_type == GL_HALF_FLOAT;
-  const size_t px_bytes = half ? 8 : 16;
-  d.readback.resize(static_cast<size_t>(w) * h * px_bytes);
-  glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  glReadPixels(0, 0, w, h, GL_RGBA, d.read_type, d.readback.data());
-  check_gl("render");
-
-  // GL's rows are bottom first; flip while copying out.
-  cv::Mat gl_rows(h, w, half ? CV_16FC4 : CV_32FC4, d.readback.data());
-  if (d.silhouette()) {
+  if (!d.silhouette()) {
+    read_colour();
+    gl_rows = cv::Mat(h, w, half ? CV_16FC4 : CV_32FC4, d.readback.data());
+  } else {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, d.cov_fbo);
     const int channels = d.cov_read_format == GL_RED ? 1 : 4;
     d.cov_readback.resize(static_cast<size_t>(w) * h * channels);
@@ -632,7 +723,9 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
   }
   if (d.options.precision == Precision::Half && full.depth() != CV_16F) full.convertTo(d.pixels, CV_16F);
   else d.pixels = full;
-  d.times = {us(t0, t1), us(t1, t2), us(t2, Clock::now())};
+  d.times.draw_us = us(t0, t1);
+  d.times.resolve_us = us(t1, t2);
+  d.times.readback_us = us(t2, Clock::now());
   return d.pixels;
 }
 

@@ -197,6 +197,62 @@ TEST(Renderer, SilhouetteAntialiasingLeavesTheInteriorAsDrawnSingleSampled) {
   EXPECT_EQ(s.at<cv::Vec4f>(1, 1)[3], 0.0f);
 }
 
+// A square of n x n cells, two triangles each, counter-clockwise seen from +z.
+Mesh grid(float x0, float y0, float x1, float y1, float z, int n, glm::vec4 colour) {
+  Mesh m;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      const float u = static_cast<float>(i) / n, v = static_cast<float>(j) / n;
+      m.positions.emplace_back(x0 + (x1 - x0) * u, y0 + (y1 - y0) * v, z);
+      m.normals.emplace_back(0, 0, 1);
+      m.colours.push_back(colour);
+    }
+  auto at = [&](int i, int j) { return static_cast<uint32_t>(j * (n + 1) + i); };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      m.indices.insert(m.indices.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+  return m;
+}
+
+TEST(Renderer, SilhouetteCoverageDrawnOnlyAtTheOutlineGivesTheSamePixels) {
+  // A tessellated square turned off the pixel grid with a smaller one in front, inside
+  // its outline: narrowed to the outline, the coverage pass draws a thin ring of the
+  // back square's triangles and none of the front one's, and every pixel is the same
+  // bit for bit as when it draws them all.
+  const Mesh back = grid(-0.6f, -0.6f, 0.6f, 0.6f, 0, 24, {0.8f, 0.5f, 0.3f, 1});
+  const Mesh front = grid(-0.25f, -0.25f, 0.25f, 0.25f, 0.5f, 10, {0.2f, 0.4f, 0.9f, 1});
+  DrawItem b = unlit(&back), f = unlit(&front);
+  b.blend = f.blend = Blend::Opaque;
+  b.depth_test = f.depth_test = true;
+  b.cull_back_faces = f.cull_back_faces = true;
+  b.model = f.model = glm::mat4(glm::mat3(std::cos(0.3f), std::sin(0.3f), 0, -std::sin(0.3f), std::cos(0.3f), 0, 0, 0, 1));
+  const Camera cam = Camera::orthographic({0, 0, 2}, {0, 0, 0}, {0, 1, 0}, 2, 2, 0.1f, 5);
+  TargetOptions narrowed{2, Antialiasing::Silhouette, Precision::Half};
+  TargetOptions every = narrowed;
+  every.coverage_at_outline_only = false;
+  Renderer rn(96, 96, narrowed), re(96, 96, every);
+  cv::Mat n, e;
+  rn.render_pixels({b, f}, cam).convertTo(n, CV_32F);
+  re.render_pixels({b, f}, cam).convertTo(e, CV_32F);
+  int partial = 0;
+  for (int y = 0; y < 96; ++y)
+    for (int x = 0; x < 96; ++x) {
+      for (int k = 0; k < 4; ++k) ASSERT_EQ(n.at<cv::Vec4f>(y, x)[k], e.at<cv::Vec4f>(y, x)[k]) << x << "," << y;
+      const float a = n.at<cv::Vec4f>(y, x)[3];
+      partial += a > 0.05f && a < 0.95f ? 1 : 0;
+    }
+  EXPECT_GT(partial, 100) << "the turned outline is antialiased";
+  const size_t all = (back.indices.size() + front.indices.size()) / 3;
+  EXPECT_EQ(re.last_times().coverage_triangles, all);
+  EXPECT_GT(rn.last_times().coverage_triangles, 0u);
+  EXPECT_LT(rn.last_times().coverage_triangles, all / 4) << "only a ring along the outline";
+  // Off the outline only: the front square's triangles are far inside it.
+  Renderer rf(96, 96, narrowed);
+  (void)rf.render_pixels({b}, cam);
+  EXPECT_EQ(rn.last_times().coverage_triangles, rf.last_times().coverage_triangles)
+      << "no triangle of the front square is drawn";
+}
+
 TEST(Renderer, HalfTargetIsReadBackAsHalfWithinHalfPrecision) {
   Mesh tri;
   tri.positions = {{0, 0, 0}, {1, 0, 0}, {0.3f, 1, 0}};

@@ -30,7 +30,12 @@
 //       target of n^2 samples (capped as above) whose resolve is the silhouette's
 //       coverage; the single-sampled outline's pixels are scaled by it, and those whose
 //       centre missed every triangle take the mean colour of the 4-neighbours that were
-//       hit. DrawItem::coverage_indices narrows the pass to a band along the outline.
+//       hit. DrawItem::coverage_indices narrows the pass to a band along the outline;
+//       the renderer narrows it further to the triangles whose screen box touches the
+//       single-sampled outline (the colour is read back before the coverage pass), so
+//       edges inside the silhouette (the lips', lids' and nose's, the eyes' and the
+//       mouth's parts) cost nothing: only the outline's coverage is ever used, so the
+//       result is the same pixel for pixel (TargetOptions::coverage_at_outline_only).
 //       The outline is antialiased like Multisample's; edges inside the silhouette (an
 //       ear over the cheek) are not. What the live layer uses: on llvmpipe it costs a
 //       fraction of Multisample (docs/performance.md).
@@ -154,6 +159,13 @@ struct TargetOptions {
   int antialias = 1;  ///< samples per axis, 1..4 (1 = none)
   Antialiasing method = Antialiasing::Supersample;
   Precision precision = Precision::Float32;
+  /// Antialiasing::Silhouette only: the coverage pass draws only the triangles whose
+  /// screen bounding box touches a 2-pixel cell holding an outline pixel of the
+  /// single-sampled colour (drawn with an undrawn 4-neighbour or undrawn with a drawn
+  /// one). Same pixels, fewer triangles; false draws every coverage triangle (the
+  /// reference the tests and benches compare against). Items drawn with `deformed`
+  /// (posed on the GPU, positions unknown here) are never narrowed.
+  bool coverage_at_outline_only = true;
 };
 
 /// Where the last render() spent its time, microseconds of wall time on the calling
@@ -162,6 +174,9 @@ struct RenderTimes {
   double draw_us = 0;      ///< clear, uploads, draw calls, until the rasteriser is done
   double resolve_us = 0;   ///< the multisample resolve (glBlitFramebuffer); 0 otherwise
   double readback_us = 0;  ///< glReadPixels, the row flip, the supersample filter
+                           ///< (Silhouette: the colour's readback is in draw_us, it
+                           ///< comes before the coverage pass)
+  size_t coverage_triangles = 0;  ///< Silhouette: triangles the coverage pass drew
 };
 
 /// One mesh to draw. The mesh (and the texture id) must stay valid during render().
