@@ -1,7 +1,7 @@
 // The bad-input catalogue of docs/reliability.md is itself the test: every row of its
 // table (between the markers `<!-- catalogue:begin -->` and `<!-- catalogue:end -->`)
 // names a command, the exit status it must give and a piece of the exact error it must
-// print; each row is one ctest (BadInput.Catalogue/<row number>). The doc cannot drift
+// print; each row is one ctest (Docs/BadInput.Catalogue/NNN, the row number in 3 digits). The doc cannot drift
 // from what the tools do, and a row without a passing test cannot exist.
 //
 // Row:   | N | what | `command` | exit | `error text` |
@@ -126,10 +126,17 @@ TEST_P(BadInput, Catalogue) {
       << "row " << r.number << " (" << r.what << "): expected the text\n  " << r.error << "\nin\n" << out;
 }
 
-std::string row_name(const ::testing::TestParamInfo<Row>& info) {
-  std::string n = std::to_string(info.param.number);
+std::string padded_number(const Row& r) {
+  std::string n = std::to_string(r.number);
   return std::string(3 - std::min<size_t>(3, n.size()), '0') + n;
 }
+
+std::string row_name(const ::testing::TestParamInfo<Row>& info) { return padded_number(info.param); }
+
+// gtest_discover_tests names a value-parameterised ctest after the printed parameter; the
+// default printer dumped the Row's bytes (heap pointers included), so the ctest names
+// changed from build to build. Printed as its row number, each is Docs/BadInput.Catalogue/NNN.
+void PrintTo(const Row& r, std::ostream* os) { *os << padded_number(r); }
 
 INSTANTIATE_TEST_SUITE_P(Docs, BadInput, ::testing::ValuesIn(catalogue()), row_name);
 
