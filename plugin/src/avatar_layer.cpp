@@ -222,7 +222,11 @@ struct AvatarLayer::State {
     settings.head_x = 0.5;
     settings.head_y = 0.5;
     AvatarTile tile;
-    draw(anim::FapFrame{}, settings, glm::vec2(0.0f), tile);
+    try {
+      draw(anim::FapFrame{}, settings, glm::vec2(0.0f), tile);
+    } catch (const std::exception& e) {
+      throw Error("avatar '" + asset->name + "': the warm-up draw failed: " + e.what());
+    }
     if (draws == 0) throw Error("avatar '" + asset->name + "': the warm-up draw covered no pixel");
   }
 };

@@ -12,6 +12,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <memory>
+#include <string>
 #include <thread>
 
 #include "faceover/anim/fap_frame.h"
@@ -119,4 +121,33 @@ TEST(AvatarLayer, LockstepWaitsForEveryWarmUpSoTheChangeShowsOnTheNextTick) {
   t0.image(t0.tight).convertTo(a, CV_32F);
   t1.image(t1.tight).convertTo(b, CV_32F);
   EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+}
+
+TEST(AvatarLayer, AnAvatarWhoseWarmUpDrawFailsIsReportedAndTheOneOnAirStays) {
+  const Settings s = test_settings();
+  AvatarLayer layer(nullptr, kConfig, "", FrameFormat{kW, kH, 1.0}, s, WarmUpWait::Always);
+  faceover::anim::FapFrame frame;
+  const AvatarTile t0 = layer.render(frame, s, {});
+  ASSERT_NE(t0.asset, nullptr);
+  ASSERT_FALSE(t0.tight.empty());
+  EXPECT_EQ(layer.take_warm_up_error(), "");
+  // An avatar that loads but cannot be drawn: its live skin index list is one index
+  // longer than whole triangles, which the renderer refuses in the warm-up's draw.
+  auto broken = std::make_shared<AvatarAsset>(*load_avatar("", kConfig, "", ""));
+  broken->name = "broken-test-avatar";
+  broken->live_indices[0].push_back(0);
+  layer.set_asset(broken);
+  const AvatarTile t1 = layer.render(frame, s, {});
+  const std::string error = layer.take_warm_up_error();
+  EXPECT_NE(error.find("avatar 'broken-test-avatar': the warm-up draw failed"), std::string::npos) << error;
+  EXPECT_NE(error.find("multiple of 3"), std::string::npos) << error;
+  EXPECT_EQ(t1.asset, t0.asset) << "the avatar on air stays on air";
+  ASSERT_EQ(t0.tight, t1.tight);
+  cv::Mat a, b;
+  t0.image(t0.tight).convertTo(a, CV_32F);
+  t1.image(t1.tight).convertTo(b, CV_32F);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << "and draws as before";
+  const AvatarTile t2 = layer.render(frame, s, {});
+  EXPECT_EQ(t2.asset, t0.asset);
+  EXPECT_EQ(layer.take_warm_up_error(), "") << "the failure is reported once";
 }
