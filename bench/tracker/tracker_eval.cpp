@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
     if (a == "multi_scale") cfg.multi_scale = true;
     else if (a == "subpixel") cfg.subpixel = true;
     else if (a == "cascade") cfg.recovery = Recovery::Cascade;
+    else if (a == "widen") cfg.recovery = Recovery::WidenWindow;
     else if (a == "illum") cfg.normalise_illumination = true;
     else if (a.rfind("mouth_norm=", 0) == 0) cfg.mouth.normalise_to_m = std::atof(a.c_str() + 11);
     else if (a.rfind("c=", 0) == 0) cfg.wrinkle_c_per_neutral = std::atof(a.c_str() + 2);

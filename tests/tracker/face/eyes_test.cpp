@@ -230,6 +230,50 @@ TEST(EyeCentreLocation, SubpixelRefinementFindsAPupilBetweenGridPoints) {
   RecordProperty("subpixel_error_px", std::to_string(subpixel_error));
 }
 
+TEST(FaceBoxEyes, GuessIsTheFaceBoxsProportions) {
+  const CascadeFace g = face_box_eye_guess(cv::Rect(100, 50, 200, 200));
+  EXPECT_EQ(g.face_px, cv::Rect(100, 50, 200, 200));
+  EXPECT_DOUBLE_EQ(g.right_eye_px.x, 100 + 0.31 * 200);  // the subject's right eye: image left
+  EXPECT_DOUBLE_EQ(g.left_eye_px.x, 100 + 0.69 * 200);
+  EXPECT_DOUBLE_EQ(g.right_eye_px.y, 50 + 0.40 * 200);
+  EXPECT_DOUBLE_EQ(g.left_eye_px.y, 50 + 0.40 * 200);
+}
+
+TEST(FaceBoxEyes, MovesTheGuessOntoDrawnPupilsOffTheBoxsProportions) {
+  // A face box of width 250 (ES of the guess 95 px) with two drawn eyes whose pupils sit
+  // up to 0.13 ES off the guessed points, as a real face's proportions differ from the
+  // box's: the result must be on the pupils, not on the guess.
+  const cv::Rect box(60, 40, 250, 250);
+  const CascadeFace guess = face_box_eye_guess(box);
+  const double es = cv::norm(guess.left_eye_px - guess.right_eye_px);
+  const cv::Point2d right_pupil = guess.right_eye_px + cv::Point2d(-0.08 * es, 0.13 * es);
+  const cv::Point2d left_pupil = guess.left_eye_px + cv::Point2d(0.06 * es, -0.12 * es);
+  cv::Mat img(400, 400, CV_8UC3, cv::Scalar(120, 150, 205));
+  for (const cv::Point2d& pupil : {right_pupil, left_pupil}) {
+    // One drawn eye (drawn_eye's 240 × 200 canvas with the pupil at (120, 100)) per side.
+    const cv::Mat eye = drawn_eye({120, 100}, {120, 100}, es);
+    const cv::Rect at(int(std::lround(pupil.x)) - 120, int(std::lround(pupil.y)) - 100, 240, 200);
+    const cv::Rect inside = at & cv::Rect(0, 0, img.cols, img.rows);
+    eye(cv::Rect(inside.x - at.x, inside.y - at.y, inside.width, inside.height)).copyTo(img(inside));
+  }
+  const CascadeFace found = eyes_from_face_box(img, box);
+  EXPECT_EQ(found.face_px, box);
+  const cv::Point2d right_drawn(std::lround(right_pupil.x), std::lround(right_pupil.y));
+  const cv::Point2d left_drawn(std::lround(left_pupil.x), std::lround(left_pupil.y));
+  EXPECT_LT(cv::norm(found.right_eye_px - right_drawn), 0.02 * es) << found.right_eye_px << " vs " << right_drawn;
+  EXPECT_LT(cv::norm(found.left_eye_px - left_drawn), 0.02 * es) << found.left_eye_px << " vs " << left_drawn;
+  // Odd input keeps the guess rather than inventing a point.
+  const CascadeFace blank = eyes_from_face_box(cv::Mat(400, 400, CV_8UC3, cv::Scalar(128, 128, 128)), box);
+  EXPECT_EQ(blank.left_eye_px, guess.left_eye_px);
+  EXPECT_EQ(blank.right_eye_px, guess.right_eye_px);
+}
+
+TEST(CascadeEyeDetector, FaceBoxEyesFindNothingWithoutAFace) {
+  CascadeEyeDetector d;
+  EXPECT_FALSE(d.detect(cv::Mat(240, 320, CV_8UC3, cv::Scalar(128, 128, 128)), {}, true, true));
+  EXPECT_FALSE(d.detect(cv::Mat(), {}, true, true));
+}
+
 TEST(CascadeEyeDetector, MissingCascadesThrowAnErrorNamingTheFile) {
   try {
     CascadeEyeDetector d("/nonexistent/cascades");

@@ -283,7 +283,26 @@ cv::Point2d locate_eye_centre(const cv::Mat& bgr, cv::Point2d rough, double es, 
   return {roi.x + (c.x + 0.5) / k - 0.5, roi.y + (c.y + 0.5) / k - 0.5};
 }
 
-std::optional<CascadeFace> CascadeEyeDetector::detect(const cv::Mat& bgr, cv::Rect search_px, bool gradient_centres) {
+CascadeFace face_box_eye_guess(cv::Rect face_px) {
+  const double w = face_px.width;
+  const double y = face_px.y + 0.40 * w;
+  return CascadeFace{face_px, {face_px.x + 0.69 * w, y}, {face_px.x + 0.31 * w, y}};
+}
+
+CascadeFace eyes_from_face_box(const cv::Mat& bgr, cv::Rect face_px) {
+  CascadeFace eyes = face_box_eye_guess(face_px);
+  const double d = cv::norm(eyes.left_eye_px - eyes.right_eye_px);
+  EyeCentreSearch s;
+  s.half_width_per_es = 0.15;
+  s.up_per_es = 0.2;
+  s.down_per_es = 0.2;
+  eyes.left_eye_px = locate_eye_centre(bgr, eyes.left_eye_px, d, s);
+  eyes.right_eye_px = locate_eye_centre(bgr, eyes.right_eye_px, d, s);
+  return eyes;
+}
+
+std::optional<CascadeFace> CascadeEyeDetector::detect(const cv::Mat& bgr, cv::Rect search_px, bool gradient_centres,
+                                                      bool face_box_eyes) {
   if (bgr.empty() || bgr.type() != CV_8UC3) return std::nullopt;
   const cv::Rect area = search_px.empty() ? cv::Rect(0, 0, bgr.cols, bgr.rows) : clip(search_px, bgr.size());
   if (area.width < 24 || area.height < 24) return std::nullopt;
@@ -333,6 +352,12 @@ std::optional<CascadeFace> CascadeEyeDetector::detect(const cv::Mat& bgr, cv::Re
       return CascadeFace{f, locate_eye_centre(bgr, *left, d, s), locate_eye_centre(bgr, *right, d, s)};
     }
     return CascadeFace{f, refine_eye_centre(bgr, *left, d), refine_eye_centre(bgr, *right, d)};
+  }
+  if (face_box_eyes && !faces.empty()) {
+    const cv::Rect& f_small = faces.front();
+    const cv::Rect f(area.x + int(f_small.x / fs), area.y + int(f_small.y / fs), int(f_small.width / fs),
+                     int(f_small.height / fs));
+    return eyes_from_face_box(bgr, f);
   }
   return std::nullopt;
 }

@@ -50,6 +50,9 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
   } else if (key == "eye_subpixel") {
     if (value == "0" || value == "1") c.eye_refine.subpixel = value == "1";
     else bad();
+  } else if (key == "face_box_eyes") {
+    if (value == "0" || value == "1") c.face_box_eyes = value == "1";
+    else bad();
   } else if (key == "eye_refine") {
     if (value == "0" || value == "1") c.refine_eyes_every_frame = value == "1";
     else bad();
@@ -88,7 +91,7 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
     }
   } else {
     throw faceover::Error("unknown tracker option '" + key +
-                          "' (eye_centres, eye_refine, eye_subpixel, pose, recovery, mouth_open, mouth_margin, nose_depth, eye_offset)");
+                          "' (eye_centres, eye_refine, eye_subpixel, face_box_eyes, pose, recovery, mouth_open, mouth_margin, nose_depth, eye_offset)");
   }
 }
 
@@ -143,7 +146,7 @@ ActorProfile FaceTracker::profile() const {
 bool FaceTracker::cold_start(const cv::Mat& bgr, Observation& obs) {
   const auto t0 = Clock::now();
   obs.cold_started = true;
-  const auto face = cascades_->detect(bgr, {}, config_.eye_centres == EyeCentres::Gradient);
+  const auto face = cascades_->detect(bgr, {}, config_.eye_centres == EyeCentres::Gradient, config_.face_box_eyes);
   if (face) {
     EyeTemplates t = cut_actor_templates(bgr, face->left_eye_px, face->right_eye_px, config_);
     if (t.valid()) {
@@ -180,7 +183,7 @@ bool FaceTracker::locate_eyes(const cv::Mat& bgr, Observation& obs) {
     // templates over its upper half at the scale the cascade suggests.
     const auto tc = Clock::now();
     obs.cold_started = true;
-    const auto face = cascades_->detect(bgr);
+    const auto face = cascades_->detect(bgr, {}, false, config_.face_box_eyes);
     obs.timings.cold_start_us += us_since(tc);
     if (face) {
       es_guess = cv::norm(face->left_eye_px - face->right_eye_px);

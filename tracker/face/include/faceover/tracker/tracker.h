@@ -131,7 +131,11 @@ struct TrackerConfig {
   double window_half_height_per_es = 0.3;
   bool multi_scale = false;          ///< also match at ×0.95 and ×1.05 of the current scale
   bool subpixel = false;             ///< beyond the paper: parabolic sub-pixel peaks
-  Recovery recovery = Recovery::WidenWindow;
+  /// Recovery::Cascade since issue 12 session 4: with face_box_eyes it re-finds an actor
+  /// who turned away and back on the validation clip facemesh (face found 81.8 → 91.7 %),
+  /// where the paper's widening window matched nothing for ~27 frames; no change on the
+  /// other clips (docs/tracker.md). WidenWindow is the paper's.
+  Recovery recovery = Recovery::Cascade;
   int cascade_after_lost = 3;
   double min_quality = 0.45;         ///< per-eye minimum normalised correlation
   PairScoring scoring{};
@@ -144,6 +148,13 @@ struct TrackerConfig {
   std::size_t wrinkle_interval_frames = 100;
   bool normalise_illumination = false;  ///< beyond the paper, before the wrinkle detectors
   EyeCentres eye_centres = EyeCentres::Gradient;
+  /// Beyond the paper (issue 12): when the eye cascades find no eyes in any face (squeezed
+  /// eyes, glasses, a mesh drawn over them), place them by the largest face box's
+  /// proportions and the gradient iris locator (CascadeEyeDetector::detect). Used at cold
+  /// start and by Recovery::Cascade. Default since it won face found on the validation
+  /// clip facemesh (11.6 → 81.8 %) and changed nothing where the eye cascades work
+  /// (docs/tracker.md); `false` = the paper's cold start.
+  bool face_box_eyes = true;
   bool refine_eyes_every_frame = true;  ///< move each matched eye onto the iris centre
   /// The per-frame search (small: templates are centred), sub-pixel: it took cap12's roll
   /// error from 0.57° to 0.47° and won roll on every validation clip (docs/tracker.md).
@@ -173,7 +184,7 @@ struct TrackerConfig {
 };
 
 /// Sets one TrackerConfig field by name from text, for command lines and tools:
-/// `eye_centres` = darkest|gradient, `eye_refine` = 0|1, `eye_subpixel` = 0|1 (the per-frame
+/// `eye_centres` = darkest|gradient, `face_box_eyes` = 0|1, `eye_refine` = 0|1, `eye_subpixel` = 0|1 (the per-frame
 /// refinement's EyeCentreSearch::subpixel), `pose` = paper|points|points_pitch|fused,
 /// `recovery` = widen|cascade, `mouth_open` = fixed|calibrated, `mouth_margin` = <ES>,
 /// `nose_depth` = <ES>, `eye_offset` = <ES>. Throws faceover::Error naming the key or the value.
