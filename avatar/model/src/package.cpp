@@ -4,7 +4,10 @@
 #include <cstdint>
 #include <fstream>
 #include <sstream>
+#include <string_view>
+#include <vector>
 
+#include <assimp/BaseImporter.h>
 #include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
 #include <assimp/scene.h>
@@ -51,6 +54,24 @@ void check_glb_header(const std::string& bytes, const std::filesystem::path& p) 
                 std::to_string(size) + " bytes (cut or damaged)");
   if (bytes.compare(16, 4, "JSON") != 0 || u32(12) > size - 20)
     throw Error(p.string() + ": the first glTF chunk is not JSON within the file (damaged)");
+}
+
+// A package's mesh is glTF 2.0 and nothing else. Given bytes it cannot place, assimp 5.2
+// falls back to asking every importer it has whether the bytes look like its format: the
+// fuzzer found glb-headed files that its Wavefront OBJ reader accepted (from a stray
+// "usemtl" in the JSON chunk), taking 50-100 ms each and handing back a mesh that was
+// never glTF. So every importer but glTF 2.0's is removed before reading; assimp does not
+// delete the importers it is told to forget, so they are deleted here.
+void keep_only_the_gltf2_importer(Assimp::Importer& importer) {
+  std::vector<Assimp::BaseImporter*> others;
+  for (size_t i = 0; i < importer.GetImporterCount(); ++i)
+    if (std::string_view(importer.GetImporterInfo(i)->mName) != "glTF2 Importer") others.push_back(importer.GetImporter(i));
+  if (others.size() + 1 != importer.GetImporterCount())
+    throw Error("this assimp has no glTF 2.0 importer (avatar packages need one)");
+  for (Assimp::BaseImporter* p : others) {
+    importer.UnregisterLoader(p);
+    delete p;
+  }
 }
 
 std::string read_bytes(const PackageFiles& files, const std::filesystem::path& p) {
@@ -210,8 +231,8 @@ AvatarPackage load_package(const std::filesystem::path& dir, const PackageFiles&
   const std::string glb = read_bytes(files, mesh_path);
   check_glb_header(glb, mesh_path);
   Assimp::Importer importer;
-  // From memory, with the format named: assimp neither guesses the importer from the
-  // bytes nor opens any other file (a glb is self-contained).
+  keep_only_the_gltf2_importer(importer);
+  // From memory, so assimp opens no other file (a glb is self-contained).
   const aiScene* scene = importer.ReadFileFromMemory(glb.data(), glb.size(), 0, "glb");
   if (!scene) throw Error(mesh_path.string() + ": cannot read the mesh: " + importer.GetErrorString());
   if (scene->mNumMeshes != parts.size())

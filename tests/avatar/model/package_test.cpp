@@ -164,5 +164,26 @@ TEST(Package, MeshWhoseGlbHeaderDisagreesWithTheFileIsRefusedNamingIt) {
   std::filesystem::remove_all(d);
 }
 
+// Found by the mesh fuzzer: a file with a sound glb header whose JSON chunk held text that
+// assimp's Wavefront OBJ reader accepted ("usemtl", "v ..." lines). assimp fell back to
+// sniffing every importer it has and read it as OBJ; the package then failed only on the
+// part count, or loaded outright where the counts happened to match. Only glTF 2.0's
+// reader may see a package's mesh.
+TEST(Package, AGlbHeadedFileThatAnotherFormatWouldReadIsRefusedAsGltf) {
+  const Head& h = testing::generic_head();
+  const auto d = fresh_dir("glb_obj");
+  write_package(d, h, {});
+  const auto glb = d / "head.glb";
+  std::string obj = "\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvn 0 0 1\nusemtl skin\nf 1/1/1 2/2/1 3/3/1\n";
+  while (obj.size() % 4) obj += ' ';
+  auto u32 = [](uint32_t v) { return std::string{char(v), char(v >> 8), char(v >> 16), char(v >> 24)}; };
+  const std::string bytes = "glTF" + u32(2) + u32(uint32_t(20 + obj.size())) + u32(uint32_t(obj.size())) + "JSON" + obj;
+  std::ofstream(glb, std::ios::binary | std::ios::trunc) << bytes;
+  const std::string e = load_error(d);
+  EXPECT_NE(e.find(glb.string()), std::string::npos) << e;
+  EXPECT_NE(e.find("cannot read the mesh"), std::string::npos) << e;  // not "has 1 meshes"
+  std::filesystem::remove_all(d);
+}
+
 }  // namespace
 }  // namespace faceover::model
