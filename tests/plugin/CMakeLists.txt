@@ -87,3 +87,8 @@ add_test(NAME Soak.GigeRefusesToStartBesideAnotherCamera
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/soak_refuses_beside_camera.sh ${PROJECT_SOURCE_DIR}/scripts/soak
     $<TARGET_FILE:vshost> $<TARGET_FILE:faceover_plugin>)
 set_tests_properties(Soak.GigeRefusesToStartBesideAnotherCamera PROPERTIES TIMEOUT 180 RESOURCE_LOCK gvcp_discovery_port)
+# The ASan soak's heap probe (scripts/soak_heap_probe.c) reports a program's live heap as
+# ASan counts it, which is how the soak tells a leak from ASan's own bookkeeping.
+add_test(NAME Soak.HeapProbeReportsTheProgramsLiveHeapAndTheStackDepot
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/soak_heap_probe_test.sh ${PROJECT_SOURCE_DIR}/scripts/soak_heap_probe.c)
+set_tests_properties(Soak.HeapProbeReportsTheProgramsLiveHeapAndTheStackDepot PROPERTIES TIMEOUT 120)
