@@ -51,7 +51,7 @@ void BM_AvatarStages(benchmark::State& state) {
   faceover::anim::FapFrame frame;
   frame.fap[47] = 3000;  // a little pitch and yaw, as a live head has
   frame.fap[48] = -5000;
-  double coverage_tris = 0, render = 0, draw = 0, resolve = 0, readback = 0, scan = 0, write = 0, clear = 0, deform = 0, covered = 0;
+  double colour_pass = 0, colour_readback = 0, coverage_pass = 0, coverage_tris = 0, render = 0, draw = 0, resolve = 0, readback = 0, scan = 0, write = 0, clear = 0, deform = 0, covered = 0;
   (void)avatar.render(frame, settings, {});  // load and open the context outside the timing
   const double cpu0 = process_cpu_us();
   for (auto _ : state) {
@@ -74,6 +74,9 @@ void BM_AvatarStages(benchmark::State& state) {
     readback += tile.times.readback_us;
     scan += tile.times.scan_us;
     coverage_tris += static_cast<double>(tile.times.coverage_triangles);
+    colour_pass += tile.times.colour_pass_us;
+    colour_readback += tile.times.colour_readback_us;
+    coverage_pass += tile.times.coverage_pass_us;
     covered += static_cast<double>(layer.data_width) * layer.data_height / (static_cast<double>(w) * h);
     benchmark::DoNotOptimize(pixels.data());
   }
@@ -82,6 +85,9 @@ void BM_AvatarStages(benchmark::State& state) {
   state.counters["deform_us"] = deform / n;
   state.counters["render_us"] = render / n;
   state.counters["draw_us"] = draw / n;
+  state.counters["colour_pass_us"] = colour_pass / n;
+  state.counters["colour_readback_us"] = colour_readback / n;
+  state.counters["coverage_pass_us"] = coverage_pass / n;
   state.counters["resolve_us"] = resolve / n;
   state.counters["readback_us"] = readback / n;
   state.counters["scan_us"] = scan / n;

@@ -210,6 +210,9 @@ struct AvatarLayer::State {
     tile.times.resolve_us = rt.resolve_us;
     tile.times.readback_us = rt.readback_us;
     tile.times.coverage_triangles = rt.coverage_triangles;
+    tile.times.colour_pass_us = rt.colour_pass_us;
+    tile.times.colour_readback_us = rt.colour_readback_us;
+    tile.times.coverage_pass_us = rt.coverage_pass_us;
     tile.origin = covered.tl();
   }
 

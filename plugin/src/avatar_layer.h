@@ -75,6 +75,9 @@ struct AvatarTile {
     double readback_us = 0;  ///< glReadPixels of the half target and the row flip
     double scan_us = 0;      ///< finding the covered rectangle
     size_t coverage_triangles = 0;  ///< drawn by the silhouette's coverage pass
+    double colour_pass_us = 0;      ///< draw_us's parts (render::RenderTimes)
+    double colour_readback_us = 0;
+    double coverage_pass_us = 0;
   } times;
 };
 

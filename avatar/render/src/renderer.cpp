@@ -168,6 +168,8 @@ struct Renderer::Impl {
   GLint cov_u_mvp = -1;
   GLenum cov_read_format = GL_RGBA;
   std::vector<uint8_t> cov_readback;
+  std::vector<glm::vec2> cells_xy;  // near_outline's scratch: each vertex in outline cells
+  std::vector<uint8_t> seen;
   GLuint program = 0, vao = 0;
   GLuint vbo[4] = {0, 0, 0, 0};
   GLuint ibo = 0;
@@ -379,54 +381,97 @@ ImageRGBA Renderer::render(const std::vector<DrawItem>& items, const Camera& cam
 
 namespace {
 
+// The single-sampled colour's outline, once per render (Antialiasing::Silhouette): a
+// pixel is drawn where its alpha is non-zero; an outline pixel is a drawn one with a
+// 4-neighbour not drawn (the image's edge counts as not drawn), or an undrawn one with
+// a drawn 4-neighbour. Only these pixels read the coverage (blend_edges), so the
+// coverage pass need draw only the triangles that reach them (near_outline). Rows are
+// GL's, bottom first.
+constexpr int kOutlineCell = 2;  // near_outline's grid, in pixels
+struct OutlineMask {
+  int w = 0, h = 0;
+  std::vector<uint8_t> drawn;    // per pixel
+  std::vector<uint32_t> pixels;  // y * w + x of every outline pixel, in row order
+  int cells_w = 0, cells_h = 0;  // kOutlineCell-pixel cells holding an outline pixel
+  std::vector<uint8_t> cells;
+
+  [[nodiscard]] bool is_drawn(int x, int y) const {
+    return x >= 0 && y >= 0 && x < w && y < h && drawn[static_cast<size_t>(y) * w + x] != 0;
+  }
+  [[nodiscard]] bool any_cell(int x0, int y0, int x1, int y1) const {
+    x0 = std::max(0, x0), y0 = std::max(0, y0), x1 = std::min(cells_w - 1, x1), y1 = std::min(cells_h - 1, y1);
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x)
+        if (cells[static_cast<size_t>(y) * cells_w + x]) return true;
+    return false;
+  }
+};
+
+template <typename T>
+OutlineMask outline_mask(const cv::Mat& rgba) {
+  OutlineMask m;
+  m.w = rgba.cols, m.h = rgba.rows;
+  m.drawn.resize(static_cast<size_t>(m.w) * m.h);
+  for (int y = 0; y < m.h; ++y) {
+    const T* row = rgba.ptr<T>(y);
+    uint8_t* d = &m.drawn[static_cast<size_t>(y) * m.w];
+    for (int x = 0; x < m.w; ++x) d[x] = static_cast<float>(row[4 * x + 3]) > 0 ? 1 : 0;
+  }
+  m.cells_w = (m.w + kOutlineCell - 1) / kOutlineCell;
+  m.cells_h = (m.h + kOutlineCell - 1) / kOutlineCell;
+  m.cells.assign(static_cast<size_t>(m.cells_w) * m.cells_h, 0);
+  for (int y = 0; y < m.h; ++y)
+    for (int x = 0; x < m.w; ++x) {
+      const bool d = m.is_drawn(x, y);
+      bool outline = false;
+      if (d) outline = !m.is_drawn(x - 1, y) || !m.is_drawn(x + 1, y) || !m.is_drawn(x, y - 1) || !m.is_drawn(x, y + 1);
+      else outline = m.is_drawn(x - 1, y) || m.is_drawn(x + 1, y) || m.is_drawn(x, y - 1) || m.is_drawn(x, y + 1);
+      if (!outline) continue;
+      m.pixels.push_back(static_cast<uint32_t>(y) * static_cast<uint32_t>(m.w) + static_cast<uint32_t>(x));
+      m.cells[static_cast<size_t>(y / kOutlineCell) * m.cells_w + x / kOutlineCell] = 1;
+    }
+  return m;
+}
+
 // Antialiasing::Silhouette's last step, on the single-sampled colour `rgba` (CV_16FC4 or
-// CV_32FC4, premultiplied) and the resolved silhouette coverage `coverage` (CV_8UC1, 255
-// = every sample covered; 0 also where the band drew nothing). Only the single-sampled
-// outline's pixels change (those drawn with a 4-neighbour not drawn, and those not
-// drawn with a 4-neighbour drawn), so the band need only reach about a pixel inside
-// the outline: a drawn one is scaled by its coverage, an undrawn one takes the mean
+// CV_32FC4, premultiplied), its outline `mask` and the resolved silhouette coverage
+// `coverage` (CV_8UC1, 255 = every sample covered; 0 also where the band drew nothing).
+// Only the outline's pixels change, so the band need only reach about a pixel inside
+// it: a drawn one is scaled by its coverage, an undrawn one takes the mean
 // unpremultiplied colour of its drawn 4-neighbours times its coverage. A drawn pixel
 // with no coverage (outside the band) is left as drawn.
 template <typename T>
-void blend_edges(cv::Mat& rgba, const cv::Mat& coverage) {
-  const int w = rgba.cols, h = rgba.rows;
+void blend_edges(cv::Mat& rgba, const OutlineMask& mask, const cv::Mat& coverage) {
   auto px = [&](int x, int y) { return rgba.ptr<T>(y) + 4 * x; };
-  auto drawn = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h && static_cast<float>(px(x, y)[3]) > 0; };
   struct Fill {
     T* p;
     float rgb[3];
     float c;
   };
   std::vector<Fill> fills;  // undrawn outline pixels, written after every one is read
-  for (int y = 0; y < h; ++y) {
-    const uint8_t* cov = coverage.ptr<uint8_t>(y);
-    for (int x = 0; x < w; ++x) {
-      const uint8_t c8 = cov[x];
-      if (c8 == 0 || c8 == 255) continue;
-      T* p = px(x, y);
-      const float c = static_cast<float>(c8) / 255.0f;
-      const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
-      if (static_cast<float>(p[3]) > 0) {
-        bool outline = false;
-        for (int k = 0; k < 4; ++k) outline = outline || !drawn(nx[k], ny[k]);
-        // scaling keeps the unpremultiplied colour an undrawn neighbour reads below
-        if (outline)
-          for (int k = 0; k < 4; ++k) p[k] = T(static_cast<float>(p[k]) * c);
-        continue;
-      }
-      Fill f{p, {0, 0, 0}, c};
-      int n = 0;
-      for (int k = 0; k < 4; ++k) {
-        if (!drawn(nx[k], ny[k])) continue;
-        const T* q = px(nx[k], ny[k]);
-        const float qa = static_cast<float>(q[3]);
-        for (int i = 0; i < 3; ++i) f.rgb[i] += static_cast<float>(q[i]) / qa;
-        ++n;
-      }
-      if (n == 0) continue;  // no neighbour was drawn: left transparent
-      for (float& v : f.rgb) v /= static_cast<float>(n);
-      fills.push_back(f);
+  for (const uint32_t i : mask.pixels) {
+    const int x = static_cast<int>(i % static_cast<uint32_t>(mask.w)), y = static_cast<int>(i / static_cast<uint32_t>(mask.w));
+    const uint8_t c8 = coverage.ptr<uint8_t>(y)[x];
+    if (c8 == 0 || c8 == 255) continue;
+    T* p = px(x, y);
+    const float c = static_cast<float>(c8) / 255.0f;
+    if (mask.drawn[i]) {
+      // scaling keeps the unpremultiplied colour an undrawn neighbour reads below
+      for (int k = 0; k < 4; ++k) p[k] = T(static_cast<float>(p[k]) * c);
+      continue;
     }
+    const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
+    Fill f{p, {0, 0, 0}, c};
+    int n = 0;
+    for (int k = 0; k < 4; ++k) {
+      if (!mask.is_drawn(nx[k], ny[k])) continue;
+      const T* q = px(nx[k], ny[k]);
+      const float qa = static_cast<float>(q[3]);
+      for (int j = 0; j < 3; ++j) f.rgb[j] += static_cast<float>(q[j]) / qa;
+      ++n;
+    }
+    for (float& v : f.rgb) v /= static_cast<float>(n);  // n >= 1: an undrawn outline pixel
+    fills.push_back(f);
   }
   for (const Fill& f : fills) {
     for (int i = 0; i < 3; ++i) f.p[i] = T(f.rgb[i] * f.c);
@@ -434,52 +479,17 @@ void blend_edges(cv::Mat& rgba, const cv::Mat& coverage) {
   }
 }
 
-// The cells (kOutlineCell pixels square, rows bottom first as GL's) holding an outline
-// pixel of the single-sampled colour `rgba`: drawn with an undrawn 4-neighbour, or
-// undrawn with a drawn one (blend_edges reads coverage there and nowhere else).
-constexpr int kOutlineCell = 2;
-struct OutlineCells {
-  int w = 0, h = 0;  // in cells
-  std::vector<uint8_t> marked;
-  [[nodiscard]] bool any(int x0, int y0, int x1, int y1) const {
-    x0 = std::max(0, x0), y0 = std::max(0, y0), x1 = std::min(w - 1, x1), y1 = std::min(h - 1, y1);
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x)
-        if (marked[static_cast<size_t>(y) * w + x]) return true;
-    return false;
-  }
-};
-
-template <typename T>
-OutlineCells outline_cells(const cv::Mat& rgba) {
-  const int w = rgba.cols, h = rgba.rows;
-  OutlineCells cells;
-  cells.w = (w + kOutlineCell - 1) / kOutlineCell;
-  cells.h = (h + kOutlineCell - 1) / kOutlineCell;
-  cells.marked.assign(static_cast<size_t>(cells.w) * cells.h, 0);
-  std::vector<uint8_t> drawn(static_cast<size_t>(w) * h);
-  for (int y = 0; y < h; ++y) {
-    const T* row = rgba.ptr<T>(y);
-    for (int x = 0; x < w; ++x) drawn[static_cast<size_t>(y) * w + x] = static_cast<float>(row[4 * x + 3]) > 0 ? 1 : 0;
-  }
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const uint8_t d = drawn[static_cast<size_t>(y) * w + x];
-      const bool edge = (x > 0 && drawn[static_cast<size_t>(y) * w + x - 1] != d) ||
-                        (x + 1 < w && drawn[static_cast<size_t>(y) * w + x + 1] != d) ||
-                        (y > 0 && drawn[static_cast<size_t>(y - 1) * w + x] != d) ||
-                        (y + 1 < h && drawn[static_cast<size_t>(y + 1) * w + x] != d);
-      if (edge) cells.marked[static_cast<size_t>(y / kOutlineCell) * cells.w + x / kOutlineCell] = 1;
-    }
-  return cells;
-}
-
 // The triangles of `indices` whose screen bounding box (through `mvp` onto a w x h
-// viewport) touches a marked cell; a triangle with a vertex behind the eye is kept (the
-// rasteriser clips it). A triangle covering a sample of a pixel has that pixel in its
-// box, so every triangle that covers an outline pixel is kept.
+// viewport) touches a cell of `mask` holding an outline pixel; a triangle with a vertex
+// behind the eye is kept (the rasteriser clips it). A triangle covering a sample of a
+// pixel has that pixel in its box, so every triangle that covers an outline pixel is
+// kept. Each vertex is projected once, on first use (`cells_xy`/`seen`: scratch).
 std::vector<uint32_t> near_outline(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices,
-                                   const glm::mat4& mvp, int w, int h, const OutlineCells& cells) {
+                                   const glm::mat4& mvp, int w, int h, const OutlineMask& mask,
+                                   std::vector<glm::vec2>& cells_xy, std::vector<uint8_t>& seen) {
+  constexpr uint8_t kUnseen = 0, kInFront = 1, kBehind = 2;
+  cells_xy.resize(positions.size());
+  seen.assign(positions.size(), kUnseen);
   std::vector<uint32_t> out;
   out.reserve(indices.size() / 2);
   const float sx = 0.5f * static_cast<float>(w) / kOutlineCell, sy = 0.5f * static_cast<float>(h) / kOutlineCell;
@@ -487,29 +497,39 @@ std::vector<uint32_t> near_outline(const std::vector<glm::vec3>& positions, cons
     float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
     bool behind = false;
     for (int k = 0; k < 3; ++k) {
-      const glm::vec4 c = mvp * glm::vec4(positions[indices[t + k]], 1.0f);
-      if (c.w <= 0) {
+      const uint32_t v = indices[t + k];
+      if (seen[v] == kUnseen) {
+        const glm::vec4 c = mvp * glm::vec4(positions[v], 1.0f);
+        seen[v] = c.w <= 0 ? kBehind : kInFront;
+        if (c.w > 0) cells_xy[v] = glm::vec2((c.x / c.w + 1.0f) * sx, (c.y / c.w + 1.0f) * sy);
+      }
+      if (seen[v] == kBehind) {
         behind = true;
         break;
       }
-      const float cx = (c.x / c.w + 1.0f) * sx, cy = (c.y / c.w + 1.0f) * sy;
-      x0 = std::min(x0, cx), x1 = std::max(x1, cx), y0 = std::min(y0, cy), y1 = std::max(y1, cy);
+      const glm::vec2 p = cells_xy[v];
+      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
     }
     // A box off the viewport covers nothing; clamp before converting to int.
-    const bool take = behind || (x1 >= 0 && y1 >= 0 && x0 < static_cast<float>(cells.w) && y0 < static_cast<float>(cells.h) &&
-                                 cells.any(static_cast<int>(std::floor(std::max(x0, 0.0f))),
-                                           static_cast<int>(std::floor(std::max(y0, 0.0f))),
-                                           static_cast<int>(std::floor(std::min(x1, static_cast<float>(cells.w)))),
-                                           static_cast<int>(std::floor(std::min(y1, static_cast<float>(cells.h))))));
+    const auto cw = static_cast<float>(mask.cells_w), ch = static_cast<float>(mask.cells_h);
+    const bool take = behind || (x1 >= 0 && y1 >= 0 && x0 < cw && y0 < ch &&
+                                 mask.any_cell(static_cast<int>(std::floor(std::max(x0, 0.0f))),
+                                               static_cast<int>(std::floor(std::max(y0, 0.0f))),
+                                               static_cast<int>(std::floor(std::min(x1, cw))),
+                                               static_cast<int>(std::floor(std::min(y1, ch)))));
     if (take) out.insert(out.end(), indices.begin() + static_cast<std::ptrdiff_t>(t),
                          indices.begin() + static_cast<std::ptrdiff_t>(t + 3));
   }
   return out;
 }
 
-void apply_silhouette_coverage(cv::Mat& rgba, const cv::Mat& coverage) {
-  if (rgba.depth() == CV_16F) blend_edges<cv::float16_t>(rgba, coverage);
-  else blend_edges<float>(rgba, coverage);
+OutlineMask outline_of(const cv::Mat& rgba) {
+  return rgba.depth() == CV_16F ? outline_mask<cv::float16_t>(rgba) : outline_mask<float>(rgba);
+}
+
+void apply_silhouette_coverage(cv::Mat& rgba, const OutlineMask& mask, const cv::Mat& coverage) {
+  if (rgba.depth() == CV_16F) blend_edges<cv::float16_t>(rgba, mask, coverage);
+  else blend_edges<float>(rgba, mask, coverage);
 }
 
 }  // namespace
@@ -633,12 +653,20 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
   };
   // GL's rows are bottom first; flipped while copying out.
   cv::Mat gl_rows;
+  OutlineMask outline;  // Silhouette: the single-sampled colour's, before the coverage
+  Clock::time_point coverage_start;
   d.times.coverage_triangles = 0;
+  d.times.colour_pass_us = d.times.colour_readback_us = 0;
   if (d.silhouette()) {
+    glFinish();
+    const auto tc = Clock::now();
+    d.times.colour_pass_us = us(t0, tc);
     read_colour();
     gl_rows = cv::Mat(h, w, half ? CV_16FC4 : CV_32FC4, d.readback.data());
-    OutlineCells cells;
-    if (d.options.coverage_at_outline_only) cells = half ? outline_cells<cv::float16_t>(gl_rows) : outline_cells<float>(gl_rows);
+    outline = outline_of(gl_rows);
+    const auto tr = Clock::now();
+    d.times.colour_readback_us = us(tc, tr);
+    coverage_start = tr;
     std::vector<std::vector<uint32_t>> narrowed(items.size());
     // The silhouette's coverage: the same triangles, culled the same way, with no depth
     // test (which triangle shows does not change whether a sample is covered), no
@@ -660,7 +688,7 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
       }
       const glm::mat4 mvp = camera.projection * camera.view * it.model;
       if (d.options.coverage_at_outline_only && !it.deformed) {
-        narrowed[k] = near_outline(it.mesh->positions, *given, mvp, w, h, cells);
+        narrowed[k] = near_outline(it.mesh->positions, *given, mvp, w, h, outline, d.cells_xy, d.seen);
         given = &narrowed[k];
       }
       const std::vector<uint32_t>& indices = *given;
@@ -685,6 +713,7 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
   }
   glFinish();
   const auto t1 = Clock::now();
+  d.times.coverage_pass_us = d.silhouette() ? us(coverage_start, t1) : 0;
   if (d.msaa() || d.silhouette()) {
     // The resolve averages each pixel's samples: coverage-weighted colour and alpha, or
     // the silhouette's coverage alone.
@@ -711,7 +740,7 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
       cv::extractChannel(coverage, red, 0);
       coverage = red;
     }
-    apply_silhouette_coverage(gl_rows, coverage);
+    apply_silhouette_coverage(gl_rows, outline, coverage);
   }
   cv::Mat full;
   cv::flip(gl_rows, full, 0);

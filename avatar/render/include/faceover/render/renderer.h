@@ -177,6 +177,10 @@ struct RenderTimes {
                            ///< (Silhouette: the colour's readback is in draw_us, it
                            ///< comes before the coverage pass)
   size_t coverage_triangles = 0;  ///< Silhouette: triangles the coverage pass drew
+  // Silhouette: draw_us in its three parts.
+  double colour_pass_us = 0;      ///< clear, uploads and the colour's draws, rasterised
+  double colour_readback_us = 0;  ///< the colour's glReadPixels and its outline mask
+  double coverage_pass_us = 0;    ///< narrowing and the coverage draws, rasterised
 };
 
 /// One mesh to draw. The mesh (and the texture id) must stay valid during render().
