@@ -79,7 +79,6 @@ std::shared_ptr<AvatarAsset> make_asset(std::string name, model::Head head, pupp
   for (const model::HeadPart& part : asset->head.parts) {
     asset->live_indices.push_back(
         render::simplify(part.mesh, kLiveTriangleFraction, kLiveMaxError_m, asset->name).indices);
-    asset->live_adjacency.push_back(render::triangle_adjacency(part.mesh.positions, asset->live_indices.back()));
     asset->triangles += part.mesh.indices.size() / 3;
     asset->live_triangles += asset->live_indices.back().size() / 3;
   }
@@ -112,7 +111,6 @@ struct AvatarLayer::State {
   cv::Size target;
   int supersample = 0;
   render::Antialiasing method = render::Antialiasing::Silhouette;
-  std::vector<std::vector<uint32_t>> band;  // per draw item, this tick's silhouette band
   uint64_t draws = 0;                       // by `renderer`, the warm-up's included
 
   void use(std::shared_ptr<const AvatarAsset> next) {
@@ -127,7 +125,6 @@ struct AvatarLayer::State {
     renderer.reset();
     deformer.reset();
     asset.reset();
-    band.clear();
   }
 
   // The render target is the head's box; it changes only with the frame, the head size
@@ -186,20 +183,12 @@ struct AvatarLayer::State {
     // rasteriser a third of its work.
     std::vector<render::DrawItem> items = view->draw_items(model);
     const render::Camera camera = crop(framing, covered).camera;
-    band.resize(items.size());
+    // The silhouette's coverage needs no band of triangles from here: the renderer
+    // counts the samples of the outline's pixels against the triangles that reach them.
     for (size_t k = 0; k < items.size(); ++k) {
       items[k].cull_back_faces = settings.cull_back_faces;
       items[k].blend = render::Blend::Opaque;  // skin, eyes and teeth are opaque
-      if (k >= asset->live_indices.size()) continue;
-      items[k].indices = &asset->live_indices[k];
-      // Culled, the outline is where front faces meet back faces or a border: the
-      // antialiasing counts samples along it only.
-      if (settings.cull_back_faces && settings.antialias > 1) {
-        band[k] = render::silhouette_band(items[k].mesh->positions, asset->live_indices[k], asset->live_adjacency[k],
-                                          camera.projection * camera.view * items[k].model,
-                                          glm::ivec2(covered.width, covered.height));
-        items[k].coverage_indices = &band[k];
-      }
+      if (k < asset->live_indices.size()) items[k].indices = &asset->live_indices[k];
     }
     tile.context_draws_before = draws;
     tile.image = renderer->render_pixels(items, camera, glm::vec4(0.0f), light);

@@ -24,7 +24,6 @@
 #include "faceover/model/head.h"
 #include "faceover/puppet/weights.h"
 #include "faceover/render/renderer.h"
-#include "faceover/render/silhouette.h"
 #include "params.h"
 #include "placement.h"
 
@@ -38,9 +37,6 @@ struct AvatarAsset {
   /// Per part of `head`, the triangles the live layer draws: the dense mesh simplified
   /// onto its own vertices (render::simplify), deformed and shaded from the dense mesh.
   std::vector<std::vector<uint32_t>> live_indices;
-  /// Per part, live_indices' triangle adjacency: the silhouette band of each tick's
-  /// antialiasing coverage pass is found from it (render/silhouette.h).
-  std::vector<render::TriangleAdjacency> live_adjacency;
   size_t triangles = 0, live_triangles = 0;  ///< dense and drawn, all parts
 };
 

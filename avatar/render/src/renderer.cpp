@@ -3,6 +3,7 @@
 #include "faceover/render/renderer.h"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -170,6 +171,7 @@ struct Renderer::Impl {
   std::vector<uint8_t> cov_readback;
   std::vector<glm::vec2> cells_xy;  // near_outline's scratch: each vertex in outline cells
   std::vector<uint8_t> seen;
+  std::vector<uint16_t> sample_bits;  // the CPU coverage's samples, per pixel
   GLuint program = 0, vao = 0;
   GLuint vbo[4] = {0, 0, 0, 0};
   GLuint ibo = 0;
@@ -392,6 +394,7 @@ struct OutlineMask {
   int w = 0, h = 0;
   std::vector<uint8_t> drawn;    // per pixel
   std::vector<uint32_t> pixels;  // y * w + x of every outline pixel, in row order
+  std::vector<uint8_t> outline;  // per pixel: 1 on the outline
   int cells_w = 0, cells_h = 0;  // kOutlineCell-pixel cells holding an outline pixel
   std::vector<uint8_t> cells;
 
@@ -407,41 +410,58 @@ struct OutlineMask {
   }
 };
 
+// A pixel is drawn where its alpha is > 0; a half's bits say so without converting
+// (positive and not NaN: 0x0001..0x7c00, +inf included, as for a float).
+inline bool alpha_drawn(cv::float16_t a) {
+  const uint16_t b = a.bits();
+  return b != 0 && b <= 0x7c00u;
+}
+inline bool alpha_drawn(float a) { return a > 0; }
+
 template <typename T>
 OutlineMask outline_mask(const cv::Mat& rgba) {
   OutlineMask m;
   m.w = rgba.cols, m.h = rgba.rows;
-  m.drawn.resize(static_cast<size_t>(m.w) * m.h);
-  for (int y = 0; y < m.h; ++y) {
+  const int w = m.w, h = m.h;
+  m.drawn.resize(static_cast<size_t>(w) * h);
+  for (int y = 0; y < h; ++y) {
     const T* row = rgba.ptr<T>(y);
-    uint8_t* d = &m.drawn[static_cast<size_t>(y) * m.w];
-    for (int x = 0; x < m.w; ++x) d[x] = static_cast<float>(row[4 * x + 3]) > 0 ? 1 : 0;
+    uint8_t* d = &m.drawn[static_cast<size_t>(y) * w];
+    for (int x = 0; x < w; ++x) d[x] = alpha_drawn(row[4 * x + 3]) ? 1 : 0;
   }
-  m.cells_w = (m.w + kOutlineCell - 1) / kOutlineCell;
-  m.cells_h = (m.h + kOutlineCell - 1) / kOutlineCell;
+  m.cells_w = (w + kOutlineCell - 1) / kOutlineCell;
+  m.cells_h = (h + kOutlineCell - 1) / kOutlineCell;
   m.cells.assign(static_cast<size_t>(m.cells_w) * m.cells_h, 0);
-  for (int y = 0; y < m.h; ++y)
-    for (int x = 0; x < m.w; ++x) {
-      const bool d = m.is_drawn(x, y);
-      bool outline = false;
-      if (d) outline = !m.is_drawn(x - 1, y) || !m.is_drawn(x + 1, y) || !m.is_drawn(x, y - 1) || !m.is_drawn(x, y + 1);
-      else outline = m.is_drawn(x - 1, y) || m.is_drawn(x + 1, y) || m.is_drawn(x, y - 1) || m.is_drawn(x, y + 1);
+  m.outline.assign(static_cast<size_t>(w) * h, 0);
+  for (int y = 0; y < h; ++y) {
+    const uint8_t* d = &m.drawn[static_cast<size_t>(y) * w];
+    const uint8_t* below = y > 0 ? d - w : nullptr;
+    const uint8_t* above = y + 1 < h ? d + w : nullptr;
+    for (int x = 0; x < w; ++x) {
+      // Outside the image counts as undrawn: a drawn pixel there is on the outline.
+      const uint8_t l = x > 0 ? d[x - 1] : 0, r = x + 1 < w ? d[x + 1] : 0;
+      const uint8_t b = below ? below[x] : 0, a = above ? above[x] : 0;
+      const bool outline = d[x] ? (l & r & b & a) == 0 : (l | r | b | a) != 0;
       if (!outline) continue;
-      m.pixels.push_back(static_cast<uint32_t>(y) * static_cast<uint32_t>(m.w) + static_cast<uint32_t>(x));
+      const uint32_t i = static_cast<uint32_t>(y) * static_cast<uint32_t>(w) + static_cast<uint32_t>(x);
+      m.pixels.push_back(i);
+      m.outline[i] = 1;
       m.cells[static_cast<size_t>(y / kOutlineCell) * m.cells_w + x / kOutlineCell] = 1;
     }
+  }
   return m;
 }
 
 // Antialiasing::Silhouette's last step, on the single-sampled colour `rgba` (CV_16FC4 or
-// CV_32FC4, premultiplied), its outline `mask` and the resolved silhouette coverage
-// `coverage` (CV_8UC1, 255 = every sample covered; 0 also where the band drew nothing).
+// CV_32FC4, premultiplied), its outline `mask` and the silhouette's coverage of each of
+// the mask's outline pixels, `coverage[k]` for mask.pixels[k] (1 = every sample covered;
+// 0 also where no triangle near the outline was counted).
 // Only the outline's pixels change, so the band need only reach about a pixel inside
 // it: a drawn one is scaled by its coverage, an undrawn one takes the mean
 // unpremultiplied colour of its drawn 4-neighbours times its coverage. A drawn pixel
 // with no coverage (outside the band) is left as drawn.
 template <typename T>
-void blend_edges(cv::Mat& rgba, const OutlineMask& mask, const cv::Mat& coverage) {
+void blend_edges(cv::Mat& rgba, const OutlineMask& mask, const std::vector<float>& coverage) {
   auto px = [&](int x, int y) { return rgba.ptr<T>(y) + 4 * x; };
   struct Fill {
     T* p;
@@ -449,25 +469,25 @@ void blend_edges(cv::Mat& rgba, const OutlineMask& mask, const cv::Mat& coverage
     float c;
   };
   std::vector<Fill> fills;  // undrawn outline pixels, written after every one is read
-  for (const uint32_t i : mask.pixels) {
+  for (size_t k = 0; k < mask.pixels.size(); ++k) {
+    const uint32_t i = mask.pixels[k];
+    const float c = coverage[k];
+    if (c <= 0.0f || c >= 1.0f) continue;
     const int x = static_cast<int>(i % static_cast<uint32_t>(mask.w)), y = static_cast<int>(i / static_cast<uint32_t>(mask.w));
-    const uint8_t c8 = coverage.ptr<uint8_t>(y)[x];
-    if (c8 == 0 || c8 == 255) continue;
     T* p = px(x, y);
-    const float c = static_cast<float>(c8) / 255.0f;
     if (mask.drawn[i]) {
       // scaling keeps the unpremultiplied colour an undrawn neighbour reads below
-      for (int k = 0; k < 4; ++k) p[k] = T(static_cast<float>(p[k]) * c);
+      for (int e = 0; e < 4; ++e) p[e] = T(static_cast<float>(p[e]) * c);
       continue;
     }
     const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
     Fill f{p, {0, 0, 0}, c};
     int n = 0;
-    for (int k = 0; k < 4; ++k) {
-      if (!mask.is_drawn(nx[k], ny[k])) continue;
-      const T* q = px(nx[k], ny[k]);
+    for (int j = 0; j < 4; ++j) {
+      if (!mask.is_drawn(nx[j], ny[j])) continue;
+      const T* q = px(nx[j], ny[j]);
       const float qa = static_cast<float>(q[3]);
-      for (int j = 0; j < 3; ++j) f.rgb[j] += static_cast<float>(q[j]) / qa;
+      for (int e = 0; e < 3; ++e) f.rgb[e] += static_cast<float>(q[e]) / qa;
       ++n;
     }
     for (float& v : f.rgb) v /= static_cast<float>(n);  // n >= 1: an undrawn outline pixel
@@ -523,11 +543,100 @@ std::vector<uint32_t> near_outline(const std::vector<glm::vec3>& positions, cons
   return out;
 }
 
+// The sample positions of `n` x `n` samples inside a pixel (offsets from its lower-left
+// corner, GL window coordinates): for 2 x 2 the standard 4x multisample pattern (a
+// rotated grid, llvmpipe's and Direct3D's), otherwise an n-rooks grid (every sample on
+// its own row and column, so a near-vertical or near-horizontal edge gets n^2 levels).
+std::vector<glm::vec2> sample_positions(int n) {
+  if (n == 2) return {{0.375f, 0.125f}, {0.875f, 0.375f}, {0.125f, 0.625f}, {0.625f, 0.875f}};
+  std::vector<glm::vec2> out;
+  const auto fn = static_cast<float>(n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      out.emplace_back((static_cast<float>(i) + (static_cast<float>(j) + 0.5f) / fn) / fn,
+                       (static_cast<float>(j) + (static_cast<float>(i) + 0.5f) / fn) / fn);
+  return out;
+}
+
+// The silhouette's coverage at the outline pixels of `mask`, counted on the CPU: each
+// outline pixel's samples (sample_positions) tested against the triangles of `indices`
+// whose screen box touches an outline cell (projected through `mvp` onto the w x h
+// viewport, each vertex once), culled as GL culls them, no depth test. Sample bits are
+// OR-ed into `bits` (per pixel). Returns false, counting nothing, when such a triangle
+// has a vertex outside the clip volume's depth range or behind the eye (GL would clip
+// it: the GL pass is then the exact one).
+bool count_outline_samples(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices,
+                           const glm::mat4& mvp, bool cull_back_faces, int w, int h, const OutlineMask& mask,
+                           const std::vector<glm::vec2>& samples, std::vector<uint16_t>& bits,
+                           std::vector<glm::vec2>& window_xy, std::vector<uint8_t>& seen, size_t& triangles) {
+  constexpr uint8_t kUnseen = 0, kInside = 1, kClipped = 2;
+  window_xy.resize(positions.size());
+  seen.assign(positions.size(), kUnseen);
+  const float sx = 0.5f * static_cast<float>(w), sy = 0.5f * static_cast<float>(h);
+  const auto all = static_cast<uint16_t>((1u << samples.size()) - 1);
+  for (size_t t = 0; t + 2 < indices.size(); t += 3) {
+    glm::vec2 v[3];
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t i = indices[t + k];
+      if (seen[i] == kUnseen) {
+        const glm::vec4 c = mvp * glm::vec4(positions[i], 1.0f);
+        const bool inside = c.w > 0 && c.z >= -c.w && c.z <= c.w;
+        seen[i] = inside ? kInside : kClipped;
+        // Snapped as rasterisers snap vertices: to 1/256 pixel (8 sub-pixel bits).
+        if (inside)
+          window_xy[i] = glm::round(glm::vec2((c.x / c.w + 1.0f) * sx, (c.y / c.w + 1.0f) * sy) * 256.0f) / 256.0f;
+      }
+      if (seen[i] == kClipped) return false;
+      v[k] = window_xy[i];
+    }
+    const float area = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[1].y - v[0].y) * (v[2].x - v[0].x);
+    if (area == 0.0f || (cull_back_faces && area < 0.0f)) continue;  // counter-clockwise is front
+    const float x0 = std::min({v[0].x, v[1].x, v[2].x}), x1 = std::max({v[0].x, v[1].x, v[2].x});
+    const float y0 = std::min({v[0].y, v[1].y, v[2].y}), y1 = std::max({v[0].y, v[1].y, v[2].y});
+    if (x1 < 0 || y1 < 0 || x0 >= static_cast<float>(w) || y0 >= static_cast<float>(h)) continue;
+    const int px0 = std::max(0, static_cast<int>(std::floor(x0))), px1 = std::min(w - 1, static_cast<int>(std::floor(x1)));
+    const int py0 = std::max(0, static_cast<int>(std::floor(y0))), py1 = std::min(h - 1, static_cast<int>(std::floor(y1)));
+    if (!mask.any_cell(px0 / kOutlineCell, py0 / kOutlineCell, px1 / kOutlineCell, py1 / kOutlineCell)) continue;
+    ++triangles;
+    // Edge functions, each >= 0 inside a counter-clockwise triangle (all <= 0 inside a
+    // clockwise one, drawn when nothing is culled).
+    const float sign = area > 0 ? 1.0f : -1.0f;
+    auto edge = [&](const glm::vec2& a, const glm::vec2& b, const glm::vec2& p) {
+      return sign * ((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x));
+    };
+    for (int y = py0; y <= py1; ++y)
+      for (int x = px0; x <= px1; ++x) {
+        const size_t i = static_cast<size_t>(y) * w + x;
+        if (!mask.outline[i] || bits[i] == all) continue;
+        for (size_t s = 0; s < samples.size(); ++s) {
+          const glm::vec2 p(static_cast<float>(x) + samples[s].x, static_cast<float>(y) + samples[s].y);
+          if (edge(v[0], v[1], p) >= 0 && edge(v[1], v[2], p) >= 0 && edge(v[2], v[0], p) >= 0)
+            bits[i] = static_cast<uint16_t>(bits[i] | (1u << s));
+        }
+      }
+  }
+  return true;
+}
+
+// The triangles item k draws, and those its silhouette coverage counts (checked).
+const std::vector<uint32_t>& drawn_triangles_of(const std::vector<DrawItem>& items, size_t k) {
+  return items[k].indices ? *items[k].indices : items[k].mesh->indices;
+}
+const std::vector<uint32_t>& coverage_triangles_of(const std::vector<DrawItem>& items, size_t k) {
+  const DrawItem& it = items[k];
+  if (!it.coverage_indices) return drawn_triangles_of(items, k);
+  const std::vector<uint32_t>& given = *it.coverage_indices;
+  if (given.size() % 3 != 0) throw Error("render: draw item " + std::to_string(k) + ": coverage index count is not a multiple of 3");
+  for (uint32_t i : given)
+    if (i >= it.mesh->positions.size()) throw Error("render: draw item " + std::to_string(k) + ": coverage index out of range");
+  return given;
+}
+
 OutlineMask outline_of(const cv::Mat& rgba) {
   return rgba.depth() == CV_16F ? outline_mask<cv::float16_t>(rgba) : outline_mask<float>(rgba);
 }
 
-void apply_silhouette_coverage(cv::Mat& rgba, const OutlineMask& mask, const cv::Mat& coverage) {
+void apply_silhouette_coverage(cv::Mat& rgba, const OutlineMask& mask, const std::vector<float>& coverage) {
   if (rgba.depth() == CV_16F) blend_edges<cv::float16_t>(rgba, mask, coverage);
   else blend_edges<float>(rgba, mask, coverage);
 }
@@ -575,9 +684,7 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
     glEnableVertexAttribArray(index);
     glVertexAttribPointer(index, comps, GL_FLOAT, GL_FALSE, 0, nullptr);
   };
-  auto triangles = [&](size_t k) -> const std::vector<uint32_t>& {
-    return items[k].indices ? *items[k].indices : items[k].mesh->indices;
-  };
+  auto triangles = [&](size_t k) -> const std::vector<uint32_t>& { return drawn_triangles_of(items, k); };
   for (size_t k = 0; k < items.size(); ++k) {
     const DrawItem& it = items[k];
     if (!it.mesh) throw Error("render: draw item " + std::to_string(k) + " has no mesh");
@@ -640,8 +747,8 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
     }
     glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices.size()), GL_UNSIGNED_INT, nullptr);
   }
-  // Silhouette: the colour is read back now, so the coverage pass can be narrowed to
-  // its outline.
+  // Silhouette: the colour is read back now, so the coverage is needed at its outline
+  // only.
   const bool half = d.read_type == GL_HALF_FLOAT;
   const size_t px_bytes = half ? 8 : 16;
   auto read_colour = [&] {
@@ -653,7 +760,9 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
   };
   // GL's rows are bottom first; flipped while copying out.
   cv::Mat gl_rows;
-  OutlineMask outline;  // Silhouette: the single-sampled colour's, before the coverage
+  OutlineMask outline;          // Silhouette: the single-sampled colour's outline
+  std::vector<float> coverage;  // and its coverage, per outline pixel
+  bool coverage_by_gl = false;
   Clock::time_point coverage_start;
   d.times.coverage_triangles = 0;
   d.times.colour_pass_us = d.times.colour_readback_us = 0;
@@ -664,13 +773,38 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
     read_colour();
     gl_rows = cv::Mat(h, w, half ? CV_16FC4 : CV_32FC4, d.readback.data());
     outline = outline_of(gl_rows);
-    const auto tr = Clock::now();
-    d.times.colour_readback_us = us(tc, tr);
-    coverage_start = tr;
+    coverage_start = Clock::now();
+    d.times.colour_readback_us = us(tc, coverage_start);
+    coverage_by_gl = !d.options.coverage_on_cpu ||
+                     std::any_of(items.begin(), items.end(), [](const DrawItem& it) { return it.deformed != nullptr; });
+    if (!coverage_by_gl) {
+      // The samples of the outline's pixels, counted on the CPU against the triangles
+      // near it: no multisample target to clear, draw, resolve and read back.
+      d.sample_bits.assign(static_cast<size_t>(w) * h, 0);
+      const std::vector<glm::vec2> samples = sample_positions(d.options.antialias);
+      for (size_t k = 0; k < items.size() && !coverage_by_gl; ++k) {
+        const DrawItem& it = items[k];
+        const std::vector<uint32_t>& given = coverage_triangles_of(items, k);
+        const glm::mat4 mvp = camera.projection * camera.view * it.model;
+        coverage_by_gl = !count_outline_samples(it.mesh->positions, given, mvp, it.cull_back_faces, w, h, outline,
+                                                samples, d.sample_bits, d.cells_xy, d.seen, d.times.coverage_triangles);
+      }
+      if (!coverage_by_gl) {
+        coverage.resize(outline.pixels.size());
+        const auto n = static_cast<float>(samples.size());
+        for (size_t k = 0; k < outline.pixels.size(); ++k)
+          coverage[k] = static_cast<float>(std::popcount(d.sample_bits[outline.pixels[k]])) / n;
+      } else {
+        d.times.coverage_triangles = 0;  // a triangle is clipped: GL counts them all
+      }
+    }
+  }
+  if (coverage_by_gl) {
+    // The silhouette's coverage drawn by GL: the same triangles, culled the same way,
+    // with no depth test (which triangle shows does not change whether a sample is
+    // covered), no shading and no blending, into the 8-bit multisample target; narrowed
+    // to the triangles whose screen box touches the outline.
     std::vector<std::vector<uint32_t>> narrowed(items.size());
-    // The silhouette's coverage: the same triangles, culled the same way, with no depth
-    // test (which triangle shows does not change whether a sample is covered), no
-    // shading and no blending, into the 8-bit multisample target.
     glBindFramebuffer(GL_FRAMEBUFFER, d.cov_ms_fbo);
     glClearColor(0, 0, 0, 0);
     glClear(GL_COLOR_BUFFER_BIT);
@@ -680,12 +814,7 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
     for (GLuint index : {1u, 2u, 3u}) glDisableVertexAttribArray(index);
     for (size_t k = 0; k < items.size(); ++k) {
       const DrawItem& it = items[k];
-      const std::vector<uint32_t>* given = it.coverage_indices ? it.coverage_indices : &triangles(k);
-      if (it.coverage_indices) {
-        if (given->size() % 3 != 0) throw Error("render: draw item " + std::to_string(k) + ": coverage index count is not a multiple of 3");
-        for (uint32_t i : *given)
-          if (i >= it.mesh->positions.size()) throw Error("render: draw item " + std::to_string(k) + ": coverage index out of range");
-      }
+      const std::vector<uint32_t>* given = &coverage_triangles_of(items, k);
       const glm::mat4 mvp = camera.projection * camera.view * it.model;
       if (d.options.coverage_at_outline_only && !it.deformed) {
         narrowed[k] = near_outline(it.mesh->positions, *given, mvp, w, h, outline, d.cells_xy, d.seen);
@@ -711,10 +840,11 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
       glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices.size()), GL_UNSIGNED_INT, nullptr);
     }
   }
-  glFinish();
+  if (!d.silhouette() || coverage_by_gl) glFinish();
   const auto t1 = Clock::now();
   d.times.coverage_pass_us = d.silhouette() ? us(coverage_start, t1) : 0;
-  if (d.msaa() || d.silhouette()) {
+  d.times.coverage_by_gl = coverage_by_gl;
+  if (d.msaa() || coverage_by_gl) {
     // The resolve averages each pixel's samples: coverage-weighted colour and alpha, or
     // the silhouette's coverage alone.
     glBindFramebuffer(GL_READ_FRAMEBUFFER, d.msaa() ? d.ms_fbo : d.cov_ms_fbo);
@@ -728,17 +858,16 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
     read_colour();
     gl_rows = cv::Mat(h, w, half ? CV_16FC4 : CV_32FC4, d.readback.data());
   } else {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, d.cov_fbo);
-    const int channels = d.cov_read_format == GL_RED ? 1 : 4;
-    d.cov_readback.resize(static_cast<size_t>(w) * h * channels);
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, w, h, d.cov_read_format, GL_UNSIGNED_BYTE, d.cov_readback.data());
-    check_gl("reading the silhouette coverage");
-    cv::Mat coverage(h, w, channels == 1 ? CV_8UC1 : CV_8UC4, d.cov_readback.data());
-    if (channels == 4) {
-      cv::Mat red;
-      cv::extractChannel(coverage, red, 0);
-      coverage = red;
+    if (coverage_by_gl) {
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, d.cov_fbo);
+      const int channels = d.cov_read_format == GL_RED ? 1 : 4;
+      d.cov_readback.resize(static_cast<size_t>(w) * h * channels);
+      glPixelStorei(GL_PACK_ALIGNMENT, 1);
+      glReadPixels(0, 0, w, h, d.cov_read_format, GL_UNSIGNED_BYTE, d.cov_readback.data());
+      check_gl("reading the silhouette coverage");
+      coverage.resize(outline.pixels.size());
+      for (size_t k = 0; k < outline.pixels.size(); ++k)
+        coverage[k] = static_cast<float>(d.cov_readback[static_cast<size_t>(outline.pixels[k]) * channels]) / 255.0f;
     }
     apply_silhouette_coverage(gl_rows, outline, coverage);
   }

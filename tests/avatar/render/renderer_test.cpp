@@ -228,6 +228,7 @@ TEST(Renderer, SilhouetteCoverageDrawnOnlyAtTheOutlineGivesTheSamePixels) {
   b.model = f.model = glm::mat4(glm::mat3(std::cos(0.3f), std::sin(0.3f), 0, -std::sin(0.3f), std::cos(0.3f), 0, 0, 0, 1));
   const Camera cam = Camera::orthographic({0, 0, 2}, {0, 0, 0}, {0, 1, 0}, 2, 2, 0.1f, 5);
   TargetOptions narrowed{2, Antialiasing::Silhouette, Precision::Half};
+  narrowed.coverage_on_cpu = false;  // the GL pass's narrowing (what `deformed` items use)
   TargetOptions every = narrowed;
   every.coverage_at_outline_only = false;
   Renderer rn(96, 96, narrowed), re(96, 96, every);
@@ -251,6 +252,70 @@ TEST(Renderer, SilhouetteCoverageDrawnOnlyAtTheOutlineGivesTheSamePixels) {
   (void)rf.render_pixels({b}, cam);
   EXPECT_EQ(rn.last_times().coverage_triangles, rf.last_times().coverage_triangles)
       << "no triangle of the front square is drawn";
+}
+
+TEST(Renderer, SilhouetteCoverageCountedOnTheCpuMatchesTheMultisamplePass) {
+  // The turned squares again, both ways: the outline's samples counted on the CPU and
+  // GL's 4x multisample pass give the same coverage (a sample lying within the
+  // rasteriser's fixed-point snap of an edge may fall either way: at most one sample,
+  // at few pixels), and the interior is the same bit for bit.
+  const Mesh back = grid(-0.6f, -0.6f, 0.6f, 0.6f, 0, 24, {0.8f, 0.5f, 0.3f, 1});
+  const Mesh front = grid(-0.25f, -0.25f, 0.25f, 0.25f, 0.5f, 10, {0.2f, 0.4f, 0.9f, 1});
+  DrawItem b = unlit(&back), f = unlit(&front);
+  b.blend = f.blend = Blend::Opaque;
+  b.cull_back_faces = f.cull_back_faces = true;
+  b.model = f.model = glm::mat4(glm::mat3(std::cos(0.3f), std::sin(0.3f), 0, -std::sin(0.3f), std::cos(0.3f), 0, 0, 0, 1));
+  const Camera cam = Camera::orthographic({0, 0, 2}, {0, 0, 0}, {0, 1, 0}, 2, 2, 0.1f, 5);
+  TargetOptions cpu{2, Antialiasing::Silhouette, Precision::Half};
+  TargetOptions gl = cpu;
+  gl.coverage_on_cpu = false;
+  Renderer rc(96, 96, cpu), rg(96, 96, gl);
+  cv::Mat c, g;
+  rc.render_pixels({b, f}, cam).convertTo(c, CV_32F);
+  EXPECT_FALSE(rc.last_times().coverage_by_gl);
+  EXPECT_GT(rc.last_times().coverage_triangles, 0u);
+  rg.render_pixels({b, f}, cam).convertTo(g, CV_32F);
+  EXPECT_TRUE(rg.last_times().coverage_by_gl);
+  int partial = 0, differ = 0;
+  for (int y = 0; y < 96; ++y)
+    for (int x = 0; x < 96; ++x) {
+      const cv::Vec4f pc = c.at<cv::Vec4f>(y, x), pg = g.at<cv::Vec4f>(y, x);
+      EXPECT_NEAR(pc[3], pg[3], 0.25f + 1.0f / 255 + 1e-3f) << x << "," << y;
+      if (std::abs(pc[3] - pg[3]) > 1.0f / 255 + 1e-3f) ++differ;
+      if (pg[3] > 0.05f && pg[3] < 0.95f) {
+        ++partial;
+        if (pc[3] > 0) {
+          EXPECT_NEAR(pc[0] / pc[3], pg[0] / pg[3], 2e-3f) << "the outline keeps its colour";
+        }
+      }
+      if (pg[3] == 1.0f) {  // inside, away from the outline
+        for (int k = 0; k < 4; ++k) EXPECT_EQ(pc[k], pg[k]) << x << "," << y;
+      }
+    }
+  EXPECT_GT(partial, 100) << "the turned outline is antialiased";
+  EXPECT_LE(differ, partial / 50) << "the same samples fall inside, but for a rare one on an edge";
+}
+
+TEST(Renderer, SilhouetteCoverageFallsBackToTheGlPassWhereGlWouldClip) {
+  // A triangle reaching through the near plane: GL clips it, so its coverage is GL's
+  // (the CPU count would see the unclipped triangle): the same pixels as the GL pass.
+  Mesh tri;
+  tri.positions = {{-0.5f, -0.5f, 0}, {0.5f, -0.5f, 0}, {0.1f, 0.6f, 2.5f}};
+  tri.colours.assign(3, glm::vec4(0.5f, 0.5f, 0.5f, 1));
+  tri.indices = {0, 1, 2};
+  DrawItem it = unlit(&tri);
+  const Camera cam = Camera::orthographic({0, 0, 2}, {0, 0, 0}, {0, 1, 0}, 2, 2, 0.1f, 5);
+  TargetOptions cpu{2, Antialiasing::Silhouette, Precision::Float32};
+  TargetOptions gl = cpu;
+  gl.coverage_on_cpu = false;
+  Renderer rc(48, 48, cpu), rg(48, 48, gl);
+  const ImageRGBA a = rc.render({it}, cam), b = rg.render({it}, cam);
+  EXPECT_TRUE(rc.last_times().coverage_by_gl);
+  EXPECT_EQ(a.pixels, b.pixels);
+  // Moved inside the depth range, the same triangle is counted on the CPU.
+  tri.positions[2].z = 1.0f;
+  (void)rc.render({it}, cam);
+  EXPECT_FALSE(rc.last_times().coverage_by_gl);
 }
 
 TEST(Renderer, HalfTargetIsReadBackAsHalfWithinHalfPrecision) {

@@ -25,20 +25,22 @@
 //       samples (capped at the driver's GL_MAX_SAMPLES: 4 on llvmpipe) resolved with
 //       glBlitFramebuffer: coverage and depth per sample, shading once per pixel, no
 //       CPU filter.
-//       Antialiasing::Silhouette draws the colour single-sampled at 1x, then the same
-//       triangles again (same culling, no depth, no shading) into an 8-bit multisample
-//       target of n^2 samples (capped as above) whose resolve is the silhouette's
-//       coverage; the single-sampled outline's pixels are scaled by it, and those whose
-//       centre missed every triangle take the mean colour of the 4-neighbours that were
-//       hit. DrawItem::coverage_indices narrows the pass to a band along the outline;
-//       the renderer narrows it further to the triangles whose screen box touches the
-//       single-sampled outline (the colour is read back before the coverage pass), so
-//       edges inside the silhouette (the lips', lids' and nose's, the eyes' and the
-//       mouth's parts) cost nothing: only the outline's coverage is ever used, so the
-//       result is the same pixel for pixel (TargetOptions::coverage_at_outline_only).
-//       The outline is antialiased like Multisample's; edges inside the silhouette (an
-//       ear over the cheek) are not. What the live layer uses: on llvmpipe it costs a
-//       fraction of Multisample (docs/performance.md).
+//       Antialiasing::Silhouette draws the colour single-sampled at 1x and reads it
+//       back; its outline (drawn pixels beside undrawn ones and the reverse) is the only
+//       place coverage is needed. By default the renderer counts each outline pixel's
+//       n x n samples on the CPU against the triangles whose screen box reaches it
+//       (TargetOptions::coverage_on_cpu: no multisample target to clear, draw, resolve
+//       and read back); otherwise (and for `deformed` items, or triangles GL would
+//       clip) it draws those triangles again (same culling, no depth, no shading) into
+//       an 8-bit multisample target of n^2 samples (capped as above) whose resolve is
+//       the coverage, narrowed to the triangles whose screen box touches the outline
+//       (TargetOptions::coverage_at_outline_only). The outline's pixels are scaled by
+//       their coverage, and those whose centre missed every triangle take the mean
+//       colour of the 4-neighbours that were hit. DrawItem::coverage_indices narrows
+//       the triangles counted to a band along the outline. Edges inside the silhouette
+//       (the lips', lids' and nose's, an ear over the cheek) stay single-sampled. What
+//       the live layer uses: on llvmpipe a fraction of Multisample's cost
+//       (docs/performance.md).
 //   - Precision: Float32 renders into RGBA32F; Half into RGBA16F and reads it back as
 //     half floats directly when the driver's GL_IMPLEMENTATION_COLOR_READ_TYPE allows
 //     (llvmpipe does), else as floats converted on the CPU.
@@ -166,6 +168,16 @@ struct TargetOptions {
   /// reference the tests and benches compare against). Items drawn with `deformed`
   /// (posed on the GPU, positions unknown here) are never narrowed.
   bool coverage_at_outline_only = true;
+  /// Antialiasing::Silhouette only: the coverage of each outline pixel is counted on
+  /// the CPU, its n x n samples (n = antialias; for 2 the standard 4x multisample
+  /// pattern, otherwise an n-rooks grid, never capped at GL_MAX_SAMPLES) tested against
+  /// the coverage triangles whose screen box touches the outline, culled as GL culls
+  /// them: no multisample target to clear, draw, resolve and read back (on llvmpipe
+  /// that was a third of the tick, docs/performance.md). The GL multisample pass is
+  /// used instead when this is false, when an item is `deformed` (its positions are
+  /// posed on the GPU) or when a coverage triangle reaches past the near or far plane or
+  /// behind the eye (GL clips it); RenderTimes::coverage_by_gl says which ran.
+  bool coverage_on_cpu = true;
 };
 
 /// Where the last render() spent its time, microseconds of wall time on the calling
@@ -176,11 +188,14 @@ struct RenderTimes {
   double readback_us = 0;  ///< glReadPixels, the row flip, the supersample filter
                            ///< (Silhouette: the colour's readback is in draw_us, it
                            ///< comes before the coverage pass)
-  size_t coverage_triangles = 0;  ///< Silhouette: triangles the coverage pass drew
+  size_t coverage_triangles = 0;  ///< Silhouette: triangles the coverage counted (CPU) or
+                                  ///< drew (GL)
   // Silhouette: draw_us in its three parts.
   double colour_pass_us = 0;      ///< clear, uploads and the colour's draws, rasterised
   double colour_readback_us = 0;  ///< the colour's glReadPixels and its outline mask
-  double coverage_pass_us = 0;    ///< narrowing and the coverage draws, rasterised
+  double coverage_pass_us = 0;    ///< the coverage: counted on the CPU, or narrowing and
+                                  ///< the GL draws, rasterised
+  bool coverage_by_gl = false;    ///< Silhouette: the GL multisample pass made the coverage
 };
 
 /// One mesh to draw. The mesh (and the texture id) must stay valid during render().
