@@ -256,16 +256,45 @@ TEST(FaceBoxEyes, MovesTheGuessOntoDrawnPupilsOffTheBoxsProportions) {
     const cv::Rect inside = at & cv::Rect(0, 0, img.cols, img.rows);
     eye(cv::Rect(inside.x - at.x, inside.y - at.y, inside.width, inside.height)).copyTo(img(inside));
   }
-  const CascadeFace found = eyes_from_face_box(img, box);
+  const CascadeFace found = eyes_from_face_box(img, box, true);
   EXPECT_EQ(found.face_px, box);
   const cv::Point2d right_drawn(std::lround(right_pupil.x), std::lround(right_pupil.y));
   const cv::Point2d left_drawn(std::lround(left_pupil.x), std::lround(left_pupil.y));
   EXPECT_LT(cv::norm(found.right_eye_px - right_drawn), 0.02 * es) << found.right_eye_px << " vs " << right_drawn;
   EXPECT_LT(cv::norm(found.left_eye_px - left_drawn), 0.02 * es) << found.left_eye_px << " vs " << left_drawn;
   // Odd input keeps the guess rather than inventing a point.
-  const CascadeFace blank = eyes_from_face_box(cv::Mat(400, 400, CV_8UC3, cv::Scalar(128, 128, 128)), box);
+  const CascadeFace blank = eyes_from_face_box(cv::Mat(400, 400, CV_8UC3, cv::Scalar(128, 128, 128)), box, true);
   EXPECT_EQ(blank.left_eye_px, guess.left_eye_px);
   EXPECT_EQ(blank.right_eye_px, guess.right_eye_px);
+}
+
+TEST(FaceBoxEyes, HonourTheChosenLocator) {
+  // Review finding (issue 12 session 5): the face-box fallback refined with the gradient
+  // locator even when `eye_centres=darkest` (the paper's method) was chosen. A drawn eye
+  // with a dark bar (a brow-like band, darker than the pupil) 0.15 ES above the guess:
+  // the darkest point is on the bar, the gradient centre on the pupil, and each choice
+  // must give its own locator's answer.
+  const cv::Rect box(60, 40, 250, 250);
+  const CascadeFace guess = face_box_eye_guess(box);
+  const double es = cv::norm(guess.left_eye_px - guess.right_eye_px);
+  cv::Mat img(400, 400, CV_8UC3, cv::Scalar(120, 150, 205));
+  for (const cv::Point2d& pupil : {guess.right_eye_px, guess.left_eye_px}) {
+    const cv::Mat eye = drawn_eye({120, 100}, {120, 100}, es);
+    const cv::Rect at(int(std::lround(pupil.x)) - 120, int(std::lround(pupil.y)) - 100, 240, 200);
+    const cv::Rect inside = at & cv::Rect(0, 0, img.cols, img.rows);
+    eye(cv::Rect(inside.x - at.x, inside.y - at.y, inside.width, inside.height)).copyTo(img(inside));
+    const cv::Point bar(int(std::lround(pupil.x)), int(std::lround(pupil.y - 0.15 * es)));
+    cv::rectangle(img, bar - cv::Point(int(0.15 * es), int(0.05 * es)), bar + cv::Point(int(0.15 * es), int(0.05 * es)),
+                  {5, 5, 5}, cv::FILLED);
+  }
+  const CascadeFace darkest = eyes_from_face_box(img, box, false);
+  const CascadeFace gradient = eyes_from_face_box(img, box, true);
+  EXPECT_EQ(darkest.left_eye_px, refine_eye_centre(img, guess.left_eye_px, es, 0.2));
+  EXPECT_EQ(darkest.right_eye_px, refine_eye_centre(img, guess.right_eye_px, es, 0.2));
+  EXPECT_LT(darkest.left_eye_px.y, guess.left_eye_px.y - 0.1 * es) << darkest.left_eye_px;  // on the bar
+  EXPECT_LT(darkest.right_eye_px.y, guess.right_eye_px.y - 0.1 * es) << darkest.right_eye_px;
+  EXPECT_LT(cv::norm(gradient.left_eye_px - guess.left_eye_px), 0.03 * es) << gradient.left_eye_px;  // on the pupil
+  EXPECT_LT(cv::norm(gradient.right_eye_px - guess.right_eye_px), 0.03 * es) << gradient.right_eye_px;
 }
 
 TEST(CascadeEyeDetector, FaceBoxEyesFindNothingWithoutAFace) {

@@ -289,9 +289,14 @@ CascadeFace face_box_eye_guess(cv::Rect face_px) {
   return CascadeFace{face_px, {face_px.x + 0.69 * w, y}, {face_px.x + 0.31 * w, y}};
 }
 
-CascadeFace eyes_from_face_box(const cv::Mat& bgr, cv::Rect face_px) {
+CascadeFace eyes_from_face_box(const cv::Mat& bgr, cv::Rect face_px, bool gradient_centres) {
   CascadeFace eyes = face_box_eye_guess(face_px);
   const double d = cv::norm(eyes.left_eye_px - eyes.right_eye_px);
+  if (!gradient_centres) {
+    eyes.left_eye_px = refine_eye_centre(bgr, eyes.left_eye_px, d, 0.2);
+    eyes.right_eye_px = refine_eye_centre(bgr, eyes.right_eye_px, d, 0.2);
+    return eyes;
+  }
   EyeCentreSearch s;
   s.half_width_per_es = 0.15;
   s.up_per_es = 0.2;
@@ -357,7 +362,7 @@ std::optional<CascadeFace> CascadeEyeDetector::detect(const cv::Mat& bgr, cv::Re
     const cv::Rect& f_small = faces.front();
     const cv::Rect f(area.x + int(f_small.x / fs), area.y + int(f_small.y / fs), int(f_small.width / fs),
                      int(f_small.height / fs));
-    return eyes_from_face_box(bgr, f);
+    return eyes_from_face_box(bgr, f, gradient_centres);
   }
   return std::nullopt;
 }

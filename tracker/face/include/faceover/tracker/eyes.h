@@ -170,8 +170,8 @@ class CascadeEyeDetector {
   /// With `face_box_eyes` (beyond the paper, issue 12), when no face yields both eyes
   /// from the eye cascades — squeezed or laughing eyes, glasses, a landmark mesh drawn
   /// over them — the largest face's eyes are placed by the face box's proportions
-  /// (face_box_eye_guess()) and moved onto the iris by locate_eye_centre(), as Timm &
-  /// Barth place their eye regions.
+  /// (face_box_eye_guess()) and moved onto the iris by the locator `gradient_centres`
+  /// chooses (eyes_from_face_box()), as Timm & Barth place their eye regions.
   std::optional<CascadeFace> detect(const cv::Mat& bgr, cv::Rect search_px = {}, bool gradient_centres = false,
                                     bool face_box_eyes = false);
 
@@ -185,11 +185,12 @@ class CascadeEyeDetector {
 /// 0.305 / 0.688 / 0.415; facefilter's video: 0.325 / 0.668 / 0.405, medians).
 CascadeFace face_box_eye_guess(cv::Rect face_px);
 
-/// The eyes of the face in `face_px`: face_box_eye_guess() moved onto the irises by
-/// locate_eye_centre() within ±0.15 ES across and ±0.2 ES up and down — wider vertically
-/// than around a cascade eye box, because the box's proportions vary with the face (σ of
-/// the eye height ≈ 0.04 face widths = 0.1 ES on cap12). What CascadeEyeDetector::detect
-/// returns with `face_box_eyes` when the eye cascades fail.
-CascadeFace eyes_from_face_box(const cv::Mat& bgr, cv::Rect face_px);
+/// The eyes of the face in `face_px`: face_box_eye_guess() moved onto the irises by the
+/// same locator the cascade eyes use — with `gradient_centres` locate_eye_centre() within
+/// ±0.15 ES across and ±0.2 ES up and down (wider vertically than around a cascade eye
+/// box, because the box's proportions vary with the face: σ of the eye height ≈ 0.04 face
+/// widths = 0.1 ES on cap12), without it the paper-era refine_eye_centre() within ±0.2 ES.
+/// What CascadeEyeDetector::detect returns with `face_box_eyes` when the eye cascades fail.
+CascadeFace eyes_from_face_box(const cv::Mat& bgr, cv::Rect face_px, bool gradient_centres);
 
 }  // namespace faceover::tracker
