@@ -230,6 +230,45 @@ TEST(EyeCentreLocation, SubpixelRefinementFindsAPupilBetweenGridPoints) {
   RecordProperty("subpixel_error_px", std::to_string(subpixel_error));
 }
 
+TEST(EyeOpening, ShiftIsTheOpeningsCentreMinusTheIrisAlongTheEyeLine) {
+  // A drawn eye whose pupil looks sideways inside the opening: the shift must be the
+  // opening's centre minus the pupil, in ES, whatever the gaze; level and rolled 10°.
+  const double es = 100;
+  const cv::Mat plain = drawn_eye({120, 100}, {120, 100}, es);
+  const SkinModel skin = SkinModel::sample(plain, cv::Rect(0, 160, 240, 40));
+  ASSERT_TRUE(skin.ready());
+  for (double gaze_px : {-9.0, -4.0, 0.0, 5.0, 10.0}) {
+    const cv::Point2d pupil(120 + gaze_px, 100);
+    const cv::Mat img = drawn_eye(pupil, {120, 100}, es);
+    const auto shift = eye_opening_shift(img, skin, pupil, {1, 0}, es);
+    ASSERT_TRUE(shift) << gaze_px;
+    EXPECT_NEAR(*shift, -gaze_px / es, 0.015) << gaze_px;
+    // Rolled 10° about the opening's centre: the pupil and the eye line turn with it.
+    const double roll = 10 * M_PI / 180;
+    const cv::Mat rot = cv::getRotationMatrix2D({120, 100}, 10, 1.0);  // counter-clockwise on screen
+    cv::Mat rolled;
+    cv::warpAffine(img, rolled, rot, img.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    const cv::Point2d along(std::cos(roll), -std::sin(roll));
+    const cv::Point2d rolled_pupil = cv::Point2d(120, 100) + along * gaze_px;
+    const auto rolled_shift = eye_opening_shift(rolled, skin, rolled_pupil, along, es);
+    ASSERT_TRUE(rolled_shift) << gaze_px;
+    EXPECT_NEAR(*rolled_shift, -gaze_px / es, 0.015) << gaze_px;
+  }
+}
+
+TEST(EyeOpening, NoShiftWithoutASkinModelOrACorner) {
+  const double es = 100;
+  const cv::Mat img = drawn_eye({125, 100}, {120, 100}, es);
+  EXPECT_FALSE(eye_opening_shift(img, SkinModel(), {125, 100}, {1, 0}, es));  // no skin sample yet
+  const SkinModel skin = SkinModel::sample(img, cv::Rect(0, 160, 240, 40));
+  // A dark band (hair, a glasses rim) through the whole eye line: no corner is seen.
+  cv::Mat banded = img.clone();
+  cv::rectangle(banded, cv::Point(0, 97), cv::Point(239, 103), {20, 20, 20}, cv::FILLED);
+  EXPECT_FALSE(eye_opening_shift(banded, skin, {125, 100}, {1, 0}, es));
+  // The band would leave the frame.
+  EXPECT_FALSE(eye_opening_shift(img, skin, {10, 100}, {1, 0}, es));
+}
+
 TEST(FaceBoxEyes, GuessIsTheFaceBoxsProportions) {
   const CascadeFace g = face_box_eye_guess(cv::Rect(100, 50, 200, 200));
   EXPECT_EQ(g.face_px, cv::Rect(100, 50, 200, 200));

@@ -283,6 +283,69 @@ cv::Point2d locate_eye_centre(const cv::Mat& bgr, cv::Point2d rough, double es, 
   return {roi.x + (c.x + 0.5) / k - 0.5, roi.y + (c.y + 0.5) / k - 0.5};
 }
 
+std::optional<double> eye_opening_shift(const cv::Mat& bgr, const SkinModel& skin, cv::Point2d iris, cv::Point2d a,
+                                        double es, const EyeOpeningSearch& s) {
+  if (!skin.ready() || bgr.empty() || bgr.type() != CV_8UC3 || !(es > 0) || !(s.working_es_px > 0)) return std::nullopt;
+  const double an = cv::norm(a);
+  if (!(an > 0)) return std::nullopt;
+  a *= 1.0 / an;
+  const cv::Point2d across(-a.y, a.x);
+  const double k = s.working_es_px / es;
+  const int half_w = std::max(2, int(std::lround(s.half_length_per_es * s.working_es_px)));
+  const int half_h = std::max(1, int(std::lround(s.half_height_per_es * s.working_es_px)));
+  // The threshold is read on a taller band (lids, skin above and below) than the columns.
+  const int half_h_thr = std::max(half_h + 2, int(std::lround(s.threshold_half_height_per_es * s.working_es_px)));
+  const cv::Size size(2 * half_w + 1, 2 * half_h_thr + 1);
+  // The band's corners must lie in the frame: a replicated border would read as skin or not.
+  for (int cu : {-half_w, half_w})
+    for (int cv_ : {-half_h_thr, half_h_thr}) {
+      const cv::Point2d p = iris + (a * cu + across * cv_) * (1.0 / k);
+      if (p.x < 0 || p.y < 0 || p.x > bgr.cols - 1 || p.y > bgr.rows - 1) return std::nullopt;
+    }
+  // dst (u, v) -> src = iris + a·(u − half_w)/k + across·(v − half_h_thr)/k.
+  const cv::Mat m = (cv::Mat_<double>(2, 3) << a.x / k, across.x / k, iris.x - (a.x * half_w + across.x * half_h_thr) / k,
+                     a.y / k, across.y / k, iris.y - (a.y * half_w + across.y * half_h_thr) / k);
+  cv::Mat band;
+  cv::warpAffine(bgr, band, m, size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
+  // Each pixel's distance to the actor's skin; split by Otsu into skin and not-skin, so
+  // the split follows the light on this eye rather than the sample's fixed spread.
+  cv::Mat dist(band.size(), CV_8U);
+  for (int y = 0; y < band.rows; ++y)
+    for (int x = 0; x < band.cols; ++x)
+      dist.at<uchar>(y, x) = cv::saturate_cast<uchar>(skin.distance(band.at<cv::Vec3b>(y, x)));
+  cv::Mat non_skin;
+  cv::threshold(dist, non_skin, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+  cv::Mat non_skin_cols;
+  cv::reduce(non_skin(cv::Rect(0, half_h_thr - half_h, band.cols, 2 * half_h + 1)) != 0, non_skin_cols, 0, cv::REDUCE_SUM,
+             CV_32S);
+  auto opening = [&](int u) { return non_skin_cols.at<int>(0, u) / 255 >= s.min_column_px; };
+  int start = -1;
+  for (int d = 0; d <= 2 && start < 0; ++d)
+    for (int u : {half_w - d, half_w + d})
+      if (start < 0 && opening(u)) start = u;
+  if (start < 0) return std::nullopt;
+  // Extend both ways, crossing one-column gaps (a glint, a lash's end).
+  auto extend = [&](int step) {
+    int u = start, last = start;
+    while (true) {
+      const int next = u + step;
+      if (next < 0 || next >= band.cols) return -1;  // reached the band's end: no corner seen
+      if (opening(next)) {
+        last = u = next;
+      } else if (next + step >= 0 && next + step < band.cols && opening(next + step)) {
+        last = u = next + step;
+      } else {
+        return last;
+      }
+    }
+  };
+  const int lo = extend(-1), hi = extend(+1);
+  if (lo < 0 || hi < 0) return std::nullopt;
+  if (hi - lo + 1 < s.min_length_per_es * s.working_es_px) return std::nullopt;
+  const double shift = (0.5 * (lo + hi) - half_w) / s.working_es_px;
+  return std::clamp(shift, -s.max_shift_per_es, s.max_shift_per_es);
+}
+
 CascadeFace face_box_eye_guess(cv::Rect face_px) {
   const double w = face_px.width;
   const double y = face_px.y + 0.40 * w;

@@ -83,6 +83,9 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
     } catch (const std::exception&) {
       bad();
     }
+  } else if (key == "eye_opening") {
+    if (value == "0" || value == "1") c.eye_opening_along = value == "1";
+    else bad();
   } else if (key == "mouth_margin") {
     try {
       c.mouth_calibration.open_margin = std::stod(value);
@@ -91,7 +94,7 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
     }
   } else {
     throw faceover::Error("unknown tracker option '" + key +
-                          "' (eye_centres, eye_refine, eye_subpixel, face_box_eyes, pose, recovery, mouth_open, mouth_margin, nose_depth, eye_offset)");
+                          "' (eye_centres, eye_refine, eye_subpixel, face_box_eyes, pose, recovery, mouth_open, mouth_margin, nose_depth, eye_offset, eye_opening)");
   }
 }
 
@@ -422,8 +425,17 @@ Observation FaceTracker::track(const cv::Mat& bgr, uint64_t timestamp_ns) {
       // Only the reported centres move: every stage above (skin sample, head-side row,
       // regions, pose) keeps working from the iris it was built and measured on — moving
       // them too changed the head-side scan and lost yaw on the validation clips.
-      if (config_.eye_opening_offset_per_es != 0) {
+      if (config_.eye_opening_along) {
         const cv::Point2d d = obs.left_eye_px - obs.right_eye_px;
+        const double es = cv::norm(d);
+        const cv::Point2d along = d * (1.0 / es);
+        if (const auto sl = eye_opening_shift(bgr, skin_, obs.left_iris_px, along, es, config_.eye_opening))
+          obs.left_eye_px += along * (*sl * es);
+        if (const auto sr = eye_opening_shift(bgr, skin_, obs.right_iris_px, along, es, config_.eye_opening))
+          obs.right_eye_px += along * (*sr * es);
+      }
+      if (config_.eye_opening_offset_per_es != 0) {
+        const cv::Point2d d = obs.left_iris_px - obs.right_iris_px;
         const cv::Point2d down(-d.y, d.x);  // perpendicular to the eye line, image down at roll 0
         obs.left_eye_px += down * config_.eye_opening_offset_per_es;
         obs.right_eye_px += down * config_.eye_opening_offset_per_es;

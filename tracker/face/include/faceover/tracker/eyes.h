@@ -150,6 +150,29 @@ struct EyeCentreSearch {
 cv::Point2d locate_eye_centre(const cv::Mat& bgr, cv::Point2d rough_px, double eye_separation_px,
                               const EyeCentreSearch& search = {});
 
+/// Where eye_opening_shift() looks, in eye separations, in the eye line's frame.
+struct EyeOpeningSearch {
+  double half_length_per_es = 0.42;  ///< along the eye line each side of the iris: half an opening (~0.25 ES) + gaze
+  double half_height_per_es = 0.05;  ///< across it: a band through the iris, inside the lids
+  double threshold_half_height_per_es = 0.15;  ///< the taller band the skin split is read on
+  double working_es_px = 60;         ///< the band is resampled so that ES becomes this
+  double min_length_per_es = 0.2;    ///< a shorter opening is the iris alone: no shift
+  double max_shift_per_es = 0.1;     ///< the iris's reach inside the opening (gaze)
+  int min_column_px = 1;             ///< non-skin pixels a column needs to be opening
+};
+
+/// Beyond the paper (issue 12 session 5): how far the centre of the eye *opening* lies
+/// from the iris along the eye line, in ES (positive = along `along_unit`). The opening is
+/// the run of columns of non-skin pixels (sclera, iris, lashes; the actor's SkinModel) in
+/// a band through the iris, resampled along the eye line (cv::warpAffine), that contains
+/// the iris's column; its midpoint is the centre between the eye corners, which does not
+/// move with gaze, while the iris does. nullopt — no shift — when the skin model is not
+/// ready, the band leaves the frame, the run reaches the band's end (hair, a glasses rim,
+/// a shadow: no corner seen) or is shorter than `min_length_per_es`.
+std::optional<double> eye_opening_shift(const cv::Mat& bgr, const SkinModel& skin, cv::Point2d iris_px,
+                                        cv::Point2d along_unit, double eye_separation_px,
+                                        const EyeOpeningSearch& search = {});
+
 /// Cold start: a face and two eyes from the cascades Debian ships in opencv-data.
 struct CascadeFace {
   cv::Rect face_px;

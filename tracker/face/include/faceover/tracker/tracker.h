@@ -170,6 +170,12 @@ struct TrackerConfig {
   /// Matching, refinement and every later stage (bridge, regions, pose) keep working on
   /// the iris; only the reported centres move, after them. 0 = the paper's (the iris).
   double eye_opening_offset_per_es = 0.02;
+  /// Beyond the paper (issue 12 session 5): the reported centres are also moved along the
+  /// eye line onto the centre of the eye opening (eye_opening_shift(), the actor's skin
+  /// model), which does not move with gaze as the iris does. Like the offset above, only
+  /// the reported centres move. `eye_opening=0|1`.
+  bool eye_opening_along = false;
+  EyeOpeningSearch eye_opening{};
   /// The nose point of PoseMethod::Points: a template cut on the neutral frame this far
   /// below the bridge (perpendicular to the eye line), matched each frame within ±0.2 ×
   /// ±0.15 ES of where it was; below `nose_min_quality` the last pose is held.
@@ -187,7 +193,7 @@ struct TrackerConfig {
 /// `eye_centres` = darkest|gradient, `face_box_eyes` = 0|1, `eye_refine` = 0|1, `eye_subpixel` = 0|1 (the per-frame
 /// refinement's EyeCentreSearch::subpixel), `pose` = paper|points|points_pitch|fused,
 /// `recovery` = widen|cascade, `mouth_open` = fixed|calibrated, `mouth_margin` = <ES>,
-/// `nose_depth` = <ES>, `eye_offset` = <ES>. Throws faceover::Error naming the key or the value.
+/// `nose_depth` = <ES>, `eye_offset` = <ES>, `eye_opening` = 0|1. Throws faceover::Error naming the key or the value.
 void set_option(TrackerConfig& config, const std::string& key, const std::string& value);
 
 /// The actor's eye templates cut from `bgr` centred on the two irises (frame pixels), at
