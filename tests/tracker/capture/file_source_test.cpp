@@ -133,6 +133,23 @@ TEST_F(CaptureFile, LoopingVideoRestartsWithIncreasingSequence) {
   }
 }
 
+// A loop seeks back instead of reopening the file, so the clip that was opened keeps
+// playing when the file is moved or replaced on disk mid-loop (a reopen would end the
+// stream or switch to whatever now has that name).
+TEST_F(CaptureFile, LoopingVideoKeepsPlayingWhatWasOpenedWhenTheFileGoes) {
+  const auto path = write_video(3);
+  auto source = Source::open("file:" + path.string() + "?loop=1");
+  ASSERT_TRUE(source->read(0ms).has_value());
+  fs::remove(path);
+  for (int i = 1; i < 8; ++i) {
+    auto frame = source->read(0ms);
+    ASSERT_TRUE(frame.has_value()) << i;
+    EXPECT_EQ(frame->sequence, static_cast<uint64_t>(i));
+    EXPECT_NEAR(cv::mean(frame->bgr)[0], level(i % 3), 3.0) << i;
+  }
+  EXPECT_FALSE(source->end_of_stream());
+}
+
 TEST_F(CaptureFile, ResizesWhenWidthAndHeightAreGiven) {
   const auto path = write_video(2);
   auto source = Source::open("file:" + path.string() + "?width=32&height=24");
