@@ -206,7 +206,13 @@ struct Pipeline::Impl {
   // space by OCIO, premultiplied by the opacity.
   void draw_feedback(LayerCanvas& canvas, const Settings& s) {
     if (feedback.empty() || !to_working || s.overlay_opacity <= 0) return;
-    if (!OnAir::camera_picture_may_show(health->state(), SteadyClock::now() - feedback_at)) {
+    // In lockstep the picture is this tick's own frame (step_lockstep drops it at the next
+    // tick), so its age is zero by construction. Its wall-clock age there is only how long
+    // this tick has taken so far (the avatar's warm-up wait on the first tick, the host's
+    // load), and letting that decide whether the inset shows made lockstep runs differ.
+    const SteadyClock::duration age =
+        settings.camera_sync == "lockstep" ? SteadyClock::duration::zero() : SteadyClock::now() - feedback_at;
+    if (!OnAir::camera_picture_may_show(health->state(), age)) {
       feedback.release();  // never a frozen picture on air
       return;
     }

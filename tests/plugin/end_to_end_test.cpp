@@ -280,6 +280,23 @@ TEST_F(EndToEnd, TheAvatarsMouthOpensWhenTheActorsDoes) {
   EXPECT_GE(above, static_cast<int>(open.size()) - 1);
 }
 
+// The tracker's inset: opaque pixels in the lower-right quarter, right of the avatar.
+int inset_pixels(const Layer& l) {
+  int n = 0;
+  for (int y = kH / 2; y < kH; ++y)
+    for (int x = kW * 6 / 10; x < kW; ++x) n += l.at(x, y)[3] > 0.5f ? 1 : 0;
+  return n;
+}
+
+// In lockstep every tick shows its own frame's inset, the first tick too, although that
+// one waits seconds for the avatar to warm up: how long a tick takes must not change what
+// a deterministic run shows (the wall-clock age of the picture once hid it on tick 0, and
+// under load on any slow tick, so two runs could differ).
+TEST_F(EndToEnd, LockstepShowsTheInsetOnEveryTickTheFirstIncluded) {
+  for (int i = 0; i < 40; ++i)
+    EXPECT_GT(inset_pixels(read_layer(frame_exr(run_once().out.string() + "_repeat_a", i))), 1000) << "tick " << i;
+}
+
 TEST_F(EndToEnd, LockstepLayersAreBitIdenticalAcrossRuns) {
   const fs::path a = run_once().out.string() + "_repeat_a", b = run_once().out.string() + "_repeat_b";
   for (int i = 0; i < 40; ++i) {
