@@ -63,13 +63,13 @@ void accumulate(faceover::tracker::StageTimings& sum, const Observation& o) {
 
 // Steady-state tracking: the tracker has its templates; each iteration tracks the next
 // frame of the clip (in order, wrapping).
-void BM_Track(benchmark::State& state) {
+void track_steady(benchmark::State& state, const faceover::tracker::TrackerConfig& cfg) {
   const auto& frames = frames_at(int(state.range(0)), int(state.range(1)));
   if (frames.empty()) {
     state.SkipWithError("no footage: run scripts/fetch-test-data");
     return;
   }
-  FaceTracker tracker;
+  FaceTracker tracker(cfg);
   for (const auto& f : frames) tracker.track(f, 0);  // cold start + one pass to settle
   std::size_t i = 0, found = 0, n = 0;
   faceover::tracker::StageTimings sum;
@@ -83,6 +83,15 @@ void BM_Track(benchmark::State& state) {
   }
   add_stage_counters(state, sum, double(n));
   state.counters["found_fraction"] = double(found) / double(n);
+}
+
+void BM_Track(benchmark::State& state) { track_steady(state, {}); }
+
+// The eye-opening stage (issue 12 session 5, `eye_opening=1`, not default) on top of the default.
+void BM_TrackEyeOpening(benchmark::State& state) {
+  faceover::tracker::TrackerConfig cfg;
+  cfg.eye_opening_along = true;
+  track_steady(state, cfg);
 }
 
 // Cold start: a fresh tracker (cascades already loaded) on one frame: Haar face + eyes,
@@ -170,6 +179,7 @@ void BM_DrawFeedback(benchmark::State& state) {
 
 #define SIZES ->Args({640, 480})->Args({1280, 720})->Args({1920, 1080})->Unit(benchmark::kMicrosecond)
 BENCHMARK(BM_Track) SIZES->MinTime(1.0);
+BENCHMARK(BM_TrackEyeOpening) SIZES->MinTime(1.0);
 BENCHMARK(BM_TrackPaperConfig) SIZES->MinTime(1.0);
 BENCHMARK(BM_FrameCopy) SIZES->MinTime(0.5);
 BENCHMARK(BM_ColdStart) SIZES->Iterations(30);

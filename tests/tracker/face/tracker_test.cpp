@@ -362,6 +362,23 @@ TEST(FusedYaw, EachEstimateDividedByItsGainThenWeighted) {
   EXPECT_THROW(set_option(c, "eye_subpixel", "2"), faceover::Error);
 }
 
+TEST(TrackerOptions, EyeOpeningAndRefineReachesParseAndRejectBadValues) {
+  TrackerConfig c;
+  EXPECT_FALSE(c.eye_opening_along);  // off by default: it lost on the validation clips
+  set_option(c, "eye_opening", "1");
+  EXPECT_TRUE(c.eye_opening_along);
+  EXPECT_THROW(set_option(c, "eye_opening", "yes"), faceover::Error);
+  set_option(c, "eye_refine_reach", "0.04");
+  EXPECT_DOUBLE_EQ(c.eye_refine.half_width_per_es, 0.04);
+  EXPECT_DOUBLE_EQ(c.eye_refine.up_per_es, 0.03);
+  EXPECT_DOUBLE_EQ(c.eye_refine.down_per_es, 0.03);
+  for (const char* bad : {"0", "-0.1", "0.6", "x"}) EXPECT_THROW(set_option(c, "eye_refine_reach", bad), faceover::Error) << bad;
+  set_option(c, "eye_refine_down", "0.35");
+  EXPECT_DOUBLE_EQ(c.eye_refine.down_per_es, 0.35);
+  EXPECT_DOUBLE_EQ(c.eye_refine.up_per_es, 0.03);  // only the reach below changes
+  for (const char* bad : {"-0.1", "0.6", "x"}) EXPECT_THROW(set_option(c, "eye_refine_down", bad), faceover::Error) << bad;
+}
+
 TEST(FaceTrackerInput, InvalidProfileIsAnError) {
   EXPECT_THROW(FaceTracker({}, ActorProfile{}), faceover::Error);
   TrackerConfig bad;

@@ -43,6 +43,14 @@ double fused_yaw_rad(double paper_yaw_rad, double points_yaw_rad, const TrackerC
 
 void set_option(TrackerConfig& c, const std::string& key, const std::string& value) {
   auto bad = [&]() { throw faceover::Error("tracker option '" + key + "': unknown value '" + value + "'"); };
+  auto number = [&]() {
+    try {
+      return std::stod(value);
+    } catch (const std::exception&) {
+      bad();
+    }
+    return 0.0;
+  };
   if (key == "eye_centres") {
     if (value == "darkest") c.eye_centres = EyeCentres::Darkest;
     else if (value == "gradient") c.eye_centres = EyeCentres::Gradient;
@@ -71,30 +79,28 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
     else if (value == "calibrated") c.mouth_open = MouthOpen::Calibrated;
     else bad();
   } else if (key == "nose_depth") {
-    try {
-      c.nose_depth_per_es = std::stod(value);
-    } catch (const std::exception&) {
-      bad();
-    }
+    c.nose_depth_per_es = number();
     if (!(c.nose_depth_per_es > 0)) bad();
   } else if (key == "eye_offset") {
-    try {
-      c.eye_opening_offset_per_es = std::stod(value);
-    } catch (const std::exception&) {
-      bad();
-    }
+    c.eye_opening_offset_per_es = number();
   } else if (key == "eye_opening") {
     if (value == "0" || value == "1") c.eye_opening_along = value == "1";
     else bad();
+  } else if (key == "eye_refine_reach") {
+    const double r = number();
+    if (!(r > 0 && r <= 0.5)) bad();
+    // Across the eye line ±r, up and down ±0.75 r: the default's 0.08 × 0.06 shape.
+    c.eye_refine.half_width_per_es = r;
+    c.eye_refine.up_per_es = c.eye_refine.down_per_es = 0.75 * r;
+  } else if (key == "eye_refine_down") {
+    const double d = number();
+    if (!(d >= 0 && d <= 0.5)) bad();
+    c.eye_refine.down_per_es = d;
   } else if (key == "mouth_margin") {
-    try {
-      c.mouth_calibration.open_margin = std::stod(value);
-    } catch (const std::exception&) {
-      bad();
-    }
+    c.mouth_calibration.open_margin = number();
   } else {
     throw faceover::Error("unknown tracker option '" + key +
-                          "' (eye_centres, eye_refine, eye_subpixel, face_box_eyes, pose, recovery, mouth_open, mouth_margin, nose_depth, eye_offset, eye_opening)");
+                          "' (eye_centres, eye_refine, eye_subpixel, face_box_eyes, pose, recovery, mouth_open, mouth_margin, nose_depth, eye_offset, eye_opening, eye_refine_reach, eye_refine_down)");
   }
 }
 

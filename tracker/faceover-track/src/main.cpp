@@ -51,7 +51,9 @@ constexpr const char* kUsage =
     "  --max-frames    stop after N frames (live cameras run until Ctrl-C otherwise)\n"
     "  --set           a tracker option (docs/tracker.md): eye_centres=darkest|gradient,\n"
     "                  eye_refine=0|1, face_box_eyes=0|1, pose=paper|points|points_pitch,\n"
-    "                  recovery=widen|cascade, mouth_open=fixed|calibrated, mouth_margin=<ES>\n";
+    "                  recovery=widen|cascade, mouth_open=fixed|calibrated, mouth_margin=<ES>,\n"
+    "                  nose_depth=<ES>, eye_offset=<ES>, eye_subpixel=0|1, eye_opening=0|1,\n"
+    "                  eye_refine_reach=<ES>, eye_refine_down=<ES>\n";
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;

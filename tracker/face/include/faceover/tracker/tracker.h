@@ -193,7 +193,9 @@ struct TrackerConfig {
 /// `eye_centres` = darkest|gradient, `face_box_eyes` = 0|1, `eye_refine` = 0|1, `eye_subpixel` = 0|1 (the per-frame
 /// refinement's EyeCentreSearch::subpixel), `pose` = paper|points|points_pitch|fused,
 /// `recovery` = widen|cascade, `mouth_open` = fixed|calibrated, `mouth_margin` = <ES>,
-/// `nose_depth` = <ES>, `eye_offset` = <ES>, `eye_opening` = 0|1. Throws faceover::Error naming the key or the value.
+/// `nose_depth` = <ES>, `eye_offset` = <ES>, `eye_opening` = 0|1, `eye_refine_reach` = <ES> (the
+/// per-frame refinement's reach across the eye line, ±0.75× that up and down; 0 < r ≤ 0.5),
+/// `eye_refine_down` = <ES> (its reach below the matched eye alone, 0…0.5). Throws faceover::Error naming the key or the value.
 void set_option(TrackerConfig& config, const std::string& key, const std::string& value);
 
 /// The actor's eye templates cut from `bgr` centred on the two irises (frame pixels), at
