@@ -150,6 +150,29 @@ struct EyeCentreSearch {
 cv::Point2d locate_eye_centre(const cv::Mat& bgr, cv::Point2d rough_px, double eye_separation_px,
                               const EyeCentreSearch& search = {});
 
+/// Where eye_opening_shift() looks, in eye separations, in the eye line's frame.
+struct EyeOpeningSearch {
+  double half_length_per_es = 0.42;  ///< along the eye line each side of the iris: half an opening (~0.25 ES) + gaze
+  double half_height_per_es = 0.05;  ///< across it: a band through the iris, inside the lids
+  double threshold_half_height_per_es = 0.15;  ///< the taller band the skin split is read on
+  double working_es_px = 60;         ///< the band is resampled so that ES becomes this
+  double min_length_per_es = 0.2;    ///< a shorter opening is the iris alone: no shift
+  double max_shift_per_es = 0.1;     ///< the iris's reach inside the opening (gaze)
+  int min_column_px = 1;             ///< non-skin pixels a column needs to be opening
+};
+
+/// Beyond the paper (issue 12 session 5): how far the centre of the eye *opening* lies
+/// from the iris along the eye line, in ES (positive = along `along_unit`). The opening is
+/// the run of columns of non-skin pixels (sclera, iris, lashes; the actor's SkinModel) in
+/// a band through the iris, resampled along the eye line (cv::warpAffine), that contains
+/// the iris's column; its midpoint is the centre between the eye corners, which does not
+/// move with gaze, while the iris does. nullopt — no shift — when the skin model is not
+/// ready, the band leaves the frame, the run reaches the band's end (hair, a glasses rim,
+/// a shadow: no corner seen) or is shorter than `min_length_per_es`.
+std::optional<double> eye_opening_shift(const cv::Mat& bgr, const SkinModel& skin, cv::Point2d iris_px,
+                                        cv::Point2d along_unit, double eye_separation_px,
+                                        const EyeOpeningSearch& search = {});
+
 /// Cold start: a face and two eyes from the cascades Debian ships in opencv-data.
 struct CascadeFace {
   cv::Rect face_px;
@@ -170,8 +193,8 @@ class CascadeEyeDetector {
   /// With `face_box_eyes` (beyond the paper, issue 12), when no face yields both eyes
   /// from the eye cascades — squeezed or laughing eyes, glasses, a landmark mesh drawn
   /// over them — the largest face's eyes are placed by the face box's proportions
-  /// (face_box_eye_guess()) and moved onto the iris by locate_eye_centre(), as Timm &
-  /// Barth place their eye regions.
+  /// (face_box_eye_guess()) and moved onto the iris by the locator `gradient_centres`
+  /// chooses (eyes_from_face_box()), as Timm & Barth place their eye regions.
   std::optional<CascadeFace> detect(const cv::Mat& bgr, cv::Rect search_px = {}, bool gradient_centres = false,
                                     bool face_box_eyes = false);
 
@@ -185,11 +208,12 @@ class CascadeEyeDetector {
 /// 0.305 / 0.688 / 0.415; facefilter's video: 0.325 / 0.668 / 0.405, medians).
 CascadeFace face_box_eye_guess(cv::Rect face_px);
 
-/// The eyes of the face in `face_px`: face_box_eye_guess() moved onto the irises by
-/// locate_eye_centre() within ±0.15 ES across and ±0.2 ES up and down — wider vertically
-/// than around a cascade eye box, because the box's proportions vary with the face (σ of
-/// the eye height ≈ 0.04 face widths = 0.1 ES on cap12). What CascadeEyeDetector::detect
-/// returns with `face_box_eyes` when the eye cascades fail.
-CascadeFace eyes_from_face_box(const cv::Mat& bgr, cv::Rect face_px);
+/// The eyes of the face in `face_px`: face_box_eye_guess() moved onto the irises by the
+/// same locator the cascade eyes use — with `gradient_centres` locate_eye_centre() within
+/// ±0.15 ES across and ±0.2 ES up and down (wider vertically than around a cascade eye
+/// box, because the box's proportions vary with the face: σ of the eye height ≈ 0.04 face
+/// widths = 0.1 ES on cap12), without it the paper-era refine_eye_centre() within ±0.2 ES.
+/// What CascadeEyeDetector::detect returns with `face_box_eyes` when the eye cascades fail.
+CascadeFace eyes_from_face_box(const cv::Mat& bgr, cv::Rect face_px, bool gradient_centres);
 
 }  // namespace faceover::tracker
