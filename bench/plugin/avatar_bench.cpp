@@ -1,5 +1,5 @@
 // The avatar layer, stage by stage, beside a full-frame RGBA-float memcpy measured in
-// the same run: render (GL draw, multisample resolve and half readback, on the render
+// the same run (baseline_bench.cpp, run first): render (GL draw, multisample resolve and half readback, on the render
 // thread, each also timed alone),
 // the covered-rectangle scan, the layer write (float or half, with the key gain), and
 // the layer clear (none with a 1.1 data window; the whole frame for a 1.0 host). The
@@ -113,16 +113,6 @@ void BM_AvatarClearFullFrame(benchmark::State& state) {
   }
 }
 
-// The baseline: copying one full RGBA-float frame.
-void BM_MemcpyFullFrameFloat(benchmark::State& state) {
-  const size_t bytes = static_cast<size_t>(state.range(0)) * static_cast<size_t>(state.range(1)) * 16;
-  std::vector<uint8_t> a(bytes, 1), b(bytes);
-  for (auto _ : state) {
-    std::memcpy(b.data(), a.data(), bytes);
-    benchmark::DoNotOptimize(b.data());
-  }
-}
-
 // Once per avatar load: OCIO converts the 1024² texture into another working space.
 void BM_AvatarTextureToWorking(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(load_avatar("", "faceover://default", "acescg", ""));
@@ -130,7 +120,6 @@ void BM_AvatarTextureToWorking(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_MemcpyFullFrameFloat)->Args({1280, 720})->Args({1920, 1080})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AvatarStages)
     ->Args({1280, 720, VSP_PIX_RGBA16F, 2, 0, 1, 3})
     ->Args({1280, 720, VSP_PIX_RGBA16F, 2, 0, 1, 2})
