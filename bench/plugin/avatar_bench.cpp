@@ -97,6 +97,7 @@ void BM_AvatarStages(benchmark::State& state) {
   state.counters["coverage_triangles"] = coverage_tris / n;
   const auto asset = load_avatar("", "faceover://default", "", "");
   state.counters["live_triangles"] = static_cast<double>(asset->live_triangles);
+  state.counters["live_error_mm"] = static_cast<double>(asset->live_error_m) * 1e3;
   state.counters["triangles"] = static_cast<double>(asset->triangles);
 }
 

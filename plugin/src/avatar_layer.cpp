@@ -24,12 +24,17 @@ double since_us(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// llvmpipe's cost is per triangle far more than per pixel at broadcast sizes (the
-// 90 000-triangle generic head costs 6 ms of CPU at 5 % of the frame height): the live
-// layer draws a quarter of the triangles, never further than 0.25 mm (well under a
-// pixel of a head filling the frame's height at 1080p) from the dense surface; the
-// openings' borders are kept exactly (render/simplify.h).
-constexpr float kLiveTriangleFraction = 0.25f;
+// The live layer draws the dense mesh simplified to 12 % of its triangles (generic
+// head: 73,396 dense, 10,144 drawn), never further than 0.25 mm from its surface (within
+// half a pixel of the default head, 40 % of a 1080p frame: 0.5 x 0.238 m / 432 px =
+// 0.28 mm; AvatarLayer.TheLiveMeshStaysWithinHalfAPixelOfTheDefaultHeadAt1080p); the
+// openings' borders are kept exactly (render/simplify.h). llvmpipe's cost follows the
+// triangles' summed edge length in 4x4-pixel blocks, not the shading
+// (docs/performance.md). Left to the 0.25 mm bound alone the simplifier stops at 7,442
+// triangles, which shows shading and texture facets around the eyes and nose at 2x
+// (the bound is geometric; the uvs and normals interpolate over larger triangles); 12 %
+// looks as the 25 % mesh did.
+constexpr float kLiveTriangleFraction = 0.12f;
 constexpr float kLiveMaxError_m = 0.00025f;
 
 // The embedded generic head's texture is painted in the default config's scene-linear
@@ -77,8 +82,9 @@ std::shared_ptr<AvatarAsset> make_asset(std::string name, model::Head head, pupp
   }
   asset->geometry = measure_head(asset->head);
   for (const model::HeadPart& part : asset->head.parts) {
-    asset->live_indices.push_back(
-        render::simplify(part.mesh, kLiveTriangleFraction, kLiveMaxError_m, asset->name).indices);
+    render::SimplifyResult live = render::simplify(part.mesh, kLiveTriangleFraction, kLiveMaxError_m, asset->name);
+    asset->live_error_m = std::max(asset->live_error_m, live.error);
+    asset->live_indices.push_back(std::move(live.indices));
     asset->triangles += part.mesh.indices.size() / 3;
     asset->live_triangles += asset->live_indices.back().size() / 3;
   }

@@ -38,6 +38,7 @@ struct AvatarAsset {
   /// onto its own vertices (render::simplify), deformed and shaded from the dense mesh.
   std::vector<std::vector<uint32_t>> live_indices;
   size_t triangles = 0, live_triangles = 0;  ///< dense and drawn, all parts
+  float live_error_m = 0;  ///< how far live_indices' surface may lie from the dense one
 };
 
 /// Loads the avatar package in `dir` ("" = the embedded generic head) with its texture

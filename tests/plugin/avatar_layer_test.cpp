@@ -151,3 +151,16 @@ TEST(AvatarLayer, AnAvatarWhoseWarmUpDrawFailsIsReportedAndTheOneOnAirStays) {
   EXPECT_EQ(t2.asset, t0.asset);
   EXPECT_EQ(layer.take_warm_up_error(), "") << "the failure is reported once";
 }
+
+TEST(AvatarLayer, TheLiveMeshStaysWithinHalfAPixelOfTheDefaultHeadAt1080p) {
+  // The live layer draws the generic head simplified: at most half a pixel from the
+  // dense surface for the default head size in a 1080p frame, and far fewer triangles
+  // than the dense mesh (llvmpipe's cost follows the triangles' edges).
+  const auto asset = load_avatar("", kConfig, "", "");
+  const double px_per_m = Settings::defaults().head_height * 1080.0 / asset->geometry.height_m;
+  EXPECT_GT(asset->live_error_m, 0.0f) << "the mesh was simplified";
+  EXPECT_LE(asset->live_error_m, 0.5 / px_per_m) << "metres; half a pixel is " << 0.5 / px_per_m;
+  EXPECT_LT(asset->live_triangles, asset->triangles * 15 / 100);
+  EXPECT_GT(asset->live_triangles, asset->triangles / 20) << "not coarser than the quality checked by eye";
+}
+
