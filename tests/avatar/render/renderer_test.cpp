@@ -214,19 +214,35 @@ Mesh grid(float x0, float y0, float x1, float y1, float z, int n, glm::vec4 colo
   return m;
 }
 
+// A tessellated square turned off the pixel grid with a smaller one in front, inside
+// its outline, both opaque, depth-tested and culled, seen from +z.
+struct TurnedSquares {
+  Mesh back = grid(-0.6f, -0.6f, 0.6f, 0.6f, 0, 24, {0.8f, 0.5f, 0.3f, 1});
+  Mesh front = grid(-0.25f, -0.25f, 0.25f, 0.25f, 0.5f, 10, {0.2f, 0.4f, 0.9f, 1});
+  DrawItem b = unlit(&back), f = unlit(&front);
+  Camera cam = Camera::orthographic({0, 0, 2}, {0, 0, 0}, {0, 1, 0}, 2, 2, 0.1f, 5);
+  TurnedSquares() {
+    for (DrawItem* it : {&b, &f}) {
+      it->blend = Blend::Opaque;
+      it->depth_test = true;
+      it->cull_back_faces = true;
+      it->model = glm::mat4(glm::mat3(std::cos(0.3f), std::sin(0.3f), 0, -std::sin(0.3f), std::cos(0.3f), 0, 0, 0, 1));
+    }
+  }
+  TurnedSquares(const TurnedSquares&) = delete;  // the items point at the meshes
+  TurnedSquares& operator=(const TurnedSquares&) = delete;
+};
+
 TEST(Renderer, SilhouetteCoverageDrawnOnlyAtTheOutlineGivesTheSamePixels) {
   // A tessellated square turned off the pixel grid with a smaller one in front, inside
   // its outline: narrowed to the outline, the coverage pass draws a thin ring of the
   // back square's triangles and none of the front one's, and every pixel is the same
   // bit for bit as when it draws them all.
-  const Mesh back = grid(-0.6f, -0.6f, 0.6f, 0.6f, 0, 24, {0.8f, 0.5f, 0.3f, 1});
-  const Mesh front = grid(-0.25f, -0.25f, 0.25f, 0.25f, 0.5f, 10, {0.2f, 0.4f, 0.9f, 1});
-  DrawItem b = unlit(&back), f = unlit(&front);
-  b.blend = f.blend = Blend::Opaque;
-  b.depth_test = f.depth_test = true;
-  b.cull_back_faces = f.cull_back_faces = true;
-  b.model = f.model = glm::mat4(glm::mat3(std::cos(0.3f), std::sin(0.3f), 0, -std::sin(0.3f), std::cos(0.3f), 0, 0, 0, 1));
-  const Camera cam = Camera::orthographic({0, 0, 2}, {0, 0, 0}, {0, 1, 0}, 2, 2, 0.1f, 5);
+  const TurnedSquares sq;
+  const DrawItem &b = sq.b, &f = sq.f;
+  const Mesh& back = sq.back;
+  const Mesh& front = sq.front;
+  const Camera& cam = sq.cam;
   TargetOptions narrowed{2, Antialiasing::Silhouette, Precision::Half};
   narrowed.coverage_on_cpu = false;  // the GL pass's narrowing (what `deformed` items use)
   TargetOptions every = narrowed;
@@ -259,13 +275,9 @@ TEST(Renderer, SilhouetteCoverageCountedOnTheCpuMatchesTheMultisamplePass) {
   // GL's 4x multisample pass give the same coverage (a sample lying within the
   // rasteriser's fixed-point snap of an edge may fall either way: at most one sample,
   // at few pixels), and the interior is the same bit for bit.
-  const Mesh back = grid(-0.6f, -0.6f, 0.6f, 0.6f, 0, 24, {0.8f, 0.5f, 0.3f, 1});
-  const Mesh front = grid(-0.25f, -0.25f, 0.25f, 0.25f, 0.5f, 10, {0.2f, 0.4f, 0.9f, 1});
-  DrawItem b = unlit(&back), f = unlit(&front);
-  b.blend = f.blend = Blend::Opaque;
-  b.cull_back_faces = f.cull_back_faces = true;
-  b.model = f.model = glm::mat4(glm::mat3(std::cos(0.3f), std::sin(0.3f), 0, -std::sin(0.3f), std::cos(0.3f), 0, 0, 0, 1));
-  const Camera cam = Camera::orthographic({0, 0, 2}, {0, 0, 0}, {0, 1, 0}, 2, 2, 0.1f, 5);
+  const TurnedSquares sq;
+  const DrawItem &b = sq.b, &f = sq.f;
+  const Camera& cam = sq.cam;
   TargetOptions cpu{2, Antialiasing::Silhouette, Precision::Half};
   TargetOptions gl = cpu;
   gl.coverage_on_cpu = false;
