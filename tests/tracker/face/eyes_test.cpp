@@ -269,6 +269,15 @@ TEST(EyeOpening, NoShiftWithoutASkinModelOrACorner) {
   EXPECT_FALSE(eye_opening_shift(img, skin, {10, 100}, {1, 0}, es));
 }
 
+TEST(EyeOpening, BothEyesTakeTheMeanShiftOnlyWhenBothAgree) {
+  EXPECT_DOUBLE_EQ(*conjugate_gaze_shift(0.04, 0.02, 0.05), 0.03);
+  EXPECT_DOUBLE_EQ(*conjugate_gaze_shift(-0.03, 0.02, 0.05), -0.005);  // differ by exactly the bound
+  EXPECT_FALSE(conjugate_gaze_shift(0.04, -0.02, 0.05));                 // disagree by 0.06
+  EXPECT_FALSE(conjugate_gaze_shift(0.04, std::nullopt, 0.05));         // one eye alone
+  EXPECT_FALSE(conjugate_gaze_shift(std::nullopt, 0.02, 0.05));
+  EXPECT_FALSE(conjugate_gaze_shift(std::nullopt, std::nullopt, 0.05));
+}
+
 TEST(FaceBoxEyes, GuessIsTheFaceBoxsProportions) {
   const CascadeFace g = face_box_eye_guess(cv::Rect(100, 50, 200, 200));
   EXPECT_EQ(g.face_px, cv::Rect(100, 50, 200, 200));

@@ -346,6 +346,11 @@ std::optional<double> eye_opening_shift(const cv::Mat& bgr, const SkinModel& ski
   return std::clamp(shift, -s.max_shift_per_es, s.max_shift_per_es);
 }
 
+std::optional<double> conjugate_gaze_shift(std::optional<double> l, std::optional<double> r, double max_disagreement) {
+  if (!l || !r || !(std::abs(*l - *r) <= max_disagreement)) return std::nullopt;
+  return 0.5 * (*l + *r);
+}
+
 CascadeFace face_box_eye_guess(cv::Rect face_px) {
   const double w = face_px.width;
   const double y = face_px.y + 0.40 * w;

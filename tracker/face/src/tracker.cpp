@@ -435,10 +435,12 @@ Observation FaceTracker::track(const cv::Mat& bgr, uint64_t timestamp_ns) {
         const cv::Point2d d = obs.left_eye_px - obs.right_eye_px;
         const double es = cv::norm(d);
         const cv::Point2d along = d * (1.0 / es);
-        if (const auto sl = eye_opening_shift(bgr, skin_, obs.left_iris_px, along, es, config_.eye_opening))
-          obs.left_eye_px += along * (*sl * es);
-        if (const auto sr = eye_opening_shift(bgr, skin_, obs.right_iris_px, along, es, config_.eye_opening))
-          obs.right_eye_px += along * (*sr * es);
+        const auto sl = eye_opening_shift(bgr, skin_, obs.left_iris_px, along, es, config_.eye_opening);
+        const auto sr = eye_opening_shift(bgr, skin_, obs.right_iris_px, along, es, config_.eye_opening);
+        if (const auto g = conjugate_gaze_shift(sl, sr, config_.eye_opening.max_disagreement_per_es)) {
+          obs.left_eye_px += along * (*g * es);
+          obs.right_eye_px += along * (*g * es);
+        }
       }
       if (config_.eye_opening_offset_per_es != 0) {
         const cv::Point2d d = obs.left_iris_px - obs.right_iris_px;

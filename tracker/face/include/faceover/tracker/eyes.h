@@ -159,6 +159,8 @@ struct EyeOpeningSearch {
   double min_length_per_es = 0.2;    ///< a shorter opening is the iris alone: no shift
   double max_shift_per_es = 0.1;     ///< the iris's reach inside the opening (gaze)
   int min_column_px = 1;             ///< non-skin pixels a column needs to be opening
+  /// conjugate_gaze_shift(): the two eyes' shifts may differ by at most this.
+  double max_disagreement_per_es = 0.05;
 };
 
 /// Beyond the paper (issue 12 session 5): how far the centre of the eye *opening* lies
@@ -172,6 +174,14 @@ struct EyeOpeningSearch {
 std::optional<double> eye_opening_shift(const cv::Mat& bgr, const SkinModel& skin, cv::Point2d iris_px,
                                         cv::Point2d along_unit, double eye_separation_px,
                                         const EyeOpeningSearch& search = {});
+
+/// The one shift both eyes take from their two eye_opening_shift() readings: gaze is
+/// conjugate (both irises turn together), so the mean of the two, and nullopt — no shift —
+/// unless both eyes were measured and agree within `max_disagreement_per_es`. A reading of
+/// one eye alone, or two that disagree, is a lid, a shadow or a rim rather than gaze (the
+/// per-eye shift lost on the validation clip chuck: 0.029 → 0.040 ES).
+std::optional<double> conjugate_gaze_shift(std::optional<double> left_shift, std::optional<double> right_shift,
+                                           double max_disagreement_per_es);
 
 /// Cold start: a face and two eyes from the cascades Debian ships in opencv-data.
 struct CascadeFace {
