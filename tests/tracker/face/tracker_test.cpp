@@ -245,6 +245,17 @@ TEST(FaceTrackerInput, LosingTheFaceAfterTrackingIsLostNotACrash) {
   EXPECT_NEAR(back.left_eye_px.x, face.left_eye().x, 1.5);
 }
 
+// Tracks cap12 from `cap` until the cold start has cut the templates (at most 25 frames);
+// `frame` is that frame.
+Observation track_until_templates_cut(FaceTracker& tracker, cv::VideoCapture& cap, cv::Mat& frame) {
+  Observation o;
+  for (int i = 0; i < 25 && cap.read(frame); ++i) {
+    o = tracker.track(frame, 0);
+    if (o.templates_cut) break;
+  }
+  return o;
+}
+
 // One cut for the templates (cut_actor_templates), at the irises: recutting on the cold
 // start's frame at FaceTracker::template_centres() gives exactly the cold start's
 // templates, and the Observation's iris centres are the reported ones without the
@@ -255,11 +266,7 @@ TEST(TemplateCut, RecutAtTheColdStartsIrisesIsTheSameTemplatesTheReportedCentreI
   ASSERT_TRUE(cap.isOpened()) << "cannot read " << footage() << " (run scripts/fetch-test-data)";
   FaceTracker tracker;
   cv::Mat frame;
-  Observation o;
-  for (int i = 0; i < 25 && cap.read(frame); ++i) {
-    o = tracker.track(frame, 0);
-    if (o.templates_cut) break;
-  }
+  const Observation o = track_until_templates_cut(tracker, cap, frame);
   ASSERT_TRUE(o.templates_cut);
   ASSERT_TRUE(o.found);
   ASSERT_TRUE(tracker.template_centres().has_value());
@@ -377,6 +384,82 @@ TEST(TrackerOptions, EyeOpeningAndRefineReachesParseAndRejectBadValues) {
   EXPECT_DOUBLE_EQ(c.eye_refine.down_per_es, 0.35);
   EXPECT_DOUBLE_EQ(c.eye_refine.up_per_es, 0.03);  // only the reach below changes
   for (const char* bad : {"-0.1", "0.6", "x"}) EXPECT_THROW(set_option(c, "eye_refine_down", bad), faceover::Error) << bad;
+}
+
+TEST(TrackerOptions, EveryOnOffKeyTakesOnlyZeroOrOneAndTheErrorNamesTheKey) {
+  for (const char* key : {"eye_subpixel", "face_box_eyes", "eye_refine", "eye_opening"}) {
+    SCOPED_TRACE(key);
+    TrackerConfig c;
+    set_option(c, key, "1");
+    const TrackerConfig on = c;
+    set_option(c, key, "0");
+    // Each key moves its own field: "1" then "0" must not leave the config as "1" left it.
+    EXPECT_FALSE(on.eye_refine.subpixel == c.eye_refine.subpixel && on.face_box_eyes == c.face_box_eyes &&
+                 on.refine_eyes_every_frame == c.refine_eyes_every_frame && on.eye_opening_along == c.eye_opening_along);
+    for (const char* bad : {"2", "yes", "", "1 ", "01"}) {
+      try {
+        set_option(c, key, bad);
+        ADD_FAILURE() << "'" << bad << "' accepted";
+      } catch (const faceover::Error& e) {
+        EXPECT_NE(std::string(e.what()).find(std::string("'") + key + "'"), std::string::npos) << e.what();
+      }
+    }
+  }
+  TrackerConfig c;
+  for (const char* bad : {"0.3x", "nan", "inf", ""}) EXPECT_THROW(set_option(c, "nose_depth", bad), faceover::Error) << bad;
+  EXPECT_THROW(set_option(c, "eye_offset", "nan"), faceover::Error);
+  EXPECT_THROW(set_option(c, "mouth_margin", "0.05 ES"), faceover::Error);
+  set_option(c, "mouth_margin", "0.06");
+  EXPECT_DOUBLE_EQ(c.mouth_calibration.open_margin, 0.06);
+}
+
+// Review finding 1 (issue 12 session 6): the recovery after a loss ran the cascades with
+// a hard-coded darkest-point locator that no option named (and since session 5 it reached
+// the face-box fallback too). It is TrackerConfig::recovery_eye_centres now, the cold start
+// keeps eye_centres: what the tracker's cascades found on the first frame after a loss is
+// what the detector gives with the recovery's locator, whichever eye_centres is.
+TEST(FaceTrackerRecovery, TheCascadesAfterALossUseTheRecoverysNamedEyeLocator) {
+  EXPECT_EQ(TrackerConfig{}.recovery_eye_centres, EyeCentres::Darkest);  // won facemesh (docs/tracker.md)
+  for (const auto& [cold, recovery] : {std::pair{EyeCentres::Gradient, EyeCentres::Gradient},
+                                       std::pair{EyeCentres::Gradient, EyeCentres::Darkest},
+                                       std::pair{EyeCentres::Darkest, EyeCentres::Gradient}}) {
+    SCOPED_TRACE(std::to_string(static_cast<int>(cold)) + " / " + std::to_string(static_cast<int>(recovery)));
+    cv::VideoCapture cap(footage());
+    ASSERT_TRUE(cap.isOpened()) << "cannot read " << footage() << " (run scripts/fetch-test-data)";
+    TrackerConfig config;
+    config.eye_centres = cold;
+    config.recovery_eye_centres = recovery;
+    ASSERT_EQ(config.recovery, Recovery::Cascade);
+    FaceTracker tracker(config);
+    CascadeEyeDetector detector;
+    cv::Mat frame;
+    const Observation o = track_until_templates_cut(tracker, cap, frame);
+    ASSERT_TRUE(o.templates_cut);
+    ASSERT_TRUE(o.cascade_face.has_value());  // the cold start's, with eye_centres
+    const auto cold_face = detector.detect(frame, {}, cold == EyeCentres::Gradient, config.face_box_eyes);
+    ASSERT_TRUE(cold_face);
+    EXPECT_EQ(o.cascade_face->left_eye_px, cold_face->left_eye_px);
+    const cv::Mat blank(frame.size(), frame.type(), cv::Scalar(90, 110, 130));
+    for (int i = 0; i < config.cascade_after_lost + 1; ++i) EXPECT_EQ(tracker.track(blank, 0).status, TrackStatus::Lost);
+    ASSERT_TRUE(cap.read(frame));
+    const Observation back = tracker.track(frame, 0);
+    EXPECT_TRUE(back.cold_started);
+    ASSERT_TRUE(back.cascade_face.has_value());
+    const auto gradient = detector.detect(frame, {}, true, config.face_box_eyes);
+    const auto darkest = detector.detect(frame, {}, false, config.face_box_eyes);
+    ASSERT_TRUE(gradient && darkest);
+    // The two locators disagree on this frame, so the check below can tell them apart.
+    ASSERT_GT(cv::norm(gradient->left_eye_px - darkest->left_eye_px) + cv::norm(gradient->right_eye_px - darkest->right_eye_px), 0.5);
+    const CascadeFace& want = recovery == EyeCentres::Gradient ? *gradient : *darkest;
+    EXPECT_EQ(back.cascade_face->face_px, want.face_px);
+    EXPECT_EQ(back.cascade_face->left_eye_px, want.left_eye_px);
+    EXPECT_EQ(back.cascade_face->right_eye_px, want.right_eye_px);
+    EXPECT_TRUE(back.found);
+  }
+  TrackerConfig c;
+  set_option(c, "recovery_eye_centres", "gradient");
+  EXPECT_EQ(c.recovery_eye_centres, EyeCentres::Gradient);
+  EXPECT_THROW(set_option(c, "recovery_eye_centres", "same"), faceover::Error);
 }
 
 TEST(FaceTrackerInput, InvalidProfileIsAnError) {

@@ -43,27 +43,37 @@ double fused_yaw_rad(double paper_yaw_rad, double points_yaw_rad, const TrackerC
 
 void set_option(TrackerConfig& c, const std::string& key, const std::string& value) {
   auto bad = [&]() { throw faceover::Error("tracker option '" + key + "': unknown value '" + value + "'"); };
+  // The whole value must be one finite number ("0.04x" and "nan" are errors).
   auto number = [&]() {
+    double v = 0;
+    std::size_t used = 0;
     try {
-      return std::stod(value);
+      v = std::stod(value, &used);
     } catch (const std::exception&) {
       bad();
     }
-    return 0.0;
+    if (used != value.size() || !std::isfinite(v)) bad();
+    return v;
+  };
+  // Every on/off key takes exactly 0 or 1.
+  auto flag = [&]() {
+    if (value != "0" && value != "1") bad();
+    return value == "1";
   };
   if (key == "eye_centres") {
     if (value == "darkest") c.eye_centres = EyeCentres::Darkest;
     else if (value == "gradient") c.eye_centres = EyeCentres::Gradient;
     else bad();
+  } else if (key == "recovery_eye_centres") {
+    if (value == "darkest") c.recovery_eye_centres = EyeCentres::Darkest;
+    else if (value == "gradient") c.recovery_eye_centres = EyeCentres::Gradient;
+    else bad();
   } else if (key == "eye_subpixel") {
-    if (value == "0" || value == "1") c.eye_refine.subpixel = value == "1";
-    else bad();
+    c.eye_refine.subpixel = flag();
   } else if (key == "face_box_eyes") {
-    if (value == "0" || value == "1") c.face_box_eyes = value == "1";
-    else bad();
+    c.face_box_eyes = flag();
   } else if (key == "eye_refine") {
-    if (value == "0" || value == "1") c.refine_eyes_every_frame = value == "1";
-    else bad();
+    c.refine_eyes_every_frame = flag();
   } else if (key == "pose") {
     if (value == "paper") c.pose = PoseMethod::Paper;
     else if (value == "points") c.pose = PoseMethod::Points;
@@ -84,8 +94,7 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
   } else if (key == "eye_offset") {
     c.eye_opening_offset_per_es = number();
   } else if (key == "eye_opening") {
-    if (value == "0" || value == "1") c.eye_opening_along = value == "1";
-    else bad();
+    c.eye_opening_along = flag();
   } else if (key == "eye_refine_reach") {
     const double r = number();
     if (!(r > 0 && r <= 0.5)) bad();
@@ -100,7 +109,7 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
     c.mouth_calibration.open_margin = number();
   } else {
     throw faceover::Error("unknown tracker option '" + key +
-                          "' (eye_centres, eye_refine, eye_subpixel, face_box_eyes, pose, recovery, mouth_open, mouth_margin, nose_depth, eye_offset, eye_opening, eye_refine_reach, eye_refine_down)");
+                          "' (eye_centres, recovery_eye_centres, eye_refine, eye_subpixel, face_box_eyes, pose, recovery, mouth_open, mouth_margin, nose_depth, eye_offset, eye_opening, eye_refine_reach, eye_refine_down)");
   }
 }
 
@@ -152,10 +161,15 @@ ActorProfile FaceTracker::profile() const {
   return p;
 }
 
+std::optional<CascadeFace> FaceTracker::find_face(const cv::Mat& bgr, EyeCentres locator, Observation& obs) {
+  obs.cold_started = true;
+  obs.cascade_face = cascades_->detect(bgr, {}, locator == EyeCentres::Gradient, config_.face_box_eyes);
+  return obs.cascade_face;
+}
+
 bool FaceTracker::cold_start(const cv::Mat& bgr, Observation& obs) {
   const auto t0 = Clock::now();
-  obs.cold_started = true;
-  const auto face = cascades_->detect(bgr, {}, config_.eye_centres == EyeCentres::Gradient, config_.face_box_eyes);
+  const auto face = find_face(bgr, config_.eye_centres, obs);
   if (face) {
     EyeTemplates t = cut_actor_templates(bgr, face->left_eye_px, face->right_eye_px, config_);
     if (t.valid()) {
@@ -191,8 +205,8 @@ bool FaceTracker::locate_eyes(const cv::Mat& bgr, Observation& obs) {
     // Find the face again (or, with a profile, the first time) and match the actor's
     // templates over its upper half at the scale the cascade suggests.
     const auto tc = Clock::now();
-    obs.cold_started = true;
-    const auto face = cascades_->detect(bgr, {}, false, config_.face_box_eyes);
+    // Until issue 12 session 6 a hard-coded `false` here chose darkest without a name.
+    const auto face = find_face(bgr, config_.recovery_eye_centres, obs);
     obs.timings.cold_start_us += us_since(tc);
     if (face) {
       es_guess = cv::norm(face->left_eye_px - face->right_eye_px);

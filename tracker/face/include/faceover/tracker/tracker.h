@@ -88,6 +88,10 @@ struct Observation {
   std::array<AuReading, kActionUnitCount> aus{};  ///< AU 2,4,6,9,12,16,20,26
   float confidence = 0;             ///< 0..1: mean template match quality of the pair, 0 when not found
   bool cold_started = false;        ///< this frame ran the cascades
+  /// What the cascades found this frame, the eye centres moved by the locator the config
+  /// names (TrackerConfig::eye_centres at cold start, recovery_eye_centres after a loss);
+  /// nullopt when they did not run or found no face.
+  std::optional<CascadeFace> cascade_face;
   bool templates_cut = false;       ///< this frame's cold start cut the templates (FaceTracker::template_centres())
   StageTimings timings;
   cv::Mat mouth_outline;            ///< Fig. 7 outline over regions.mouth (CV_8UC1), may be empty
@@ -137,6 +141,14 @@ struct TrackerConfig {
   /// other clips (docs/tracker.md). WidenWindow is the paper's.
   Recovery recovery = Recovery::Cascade;
   int cascade_after_lost = 3;
+  /// The locator Recovery::Cascade moves the cascades' eyes with (cascade eyes and the
+  /// face-box fallback alike); only their separation (the matching's scale) is used there,
+  /// the actor's templates then find the eyes. Darkest was a hard-coded leftover until issue
+  /// 12 session 6, made explicit then because it won every cell of facemesh, the only
+  /// clip where recovery finds the face through the face-box fallback (eye median 0.076 →
+  /// 0.074 ES, p95 0.183 → 0.167, pitch r 0.03 → 0.39 against `gradient`, which follows
+  /// `eye_centres`' default; docs/tracker.md). `recovery_eye_centres=darkest|gradient`.
+  EyeCentres recovery_eye_centres = EyeCentres::Darkest;
   double min_quality = 0.45;         ///< per-eye minimum normalised correlation
   PairScoring scoring{};
   double min_pair_score = 0.2;
@@ -150,8 +162,8 @@ struct TrackerConfig {
   EyeCentres eye_centres = EyeCentres::Gradient;
   /// Beyond the paper (issue 12): when the eye cascades find no eyes in any face (squeezed
   /// eyes, glasses, a mesh drawn over them), place them by the largest face box's
-  /// proportions and the gradient iris locator (CascadeEyeDetector::detect). Used at cold
-  /// start and by Recovery::Cascade. Default since it won face found on the validation
+  /// proportions and the iris locator the config names (CascadeEyeDetector::detect):
+  /// `eye_centres` at cold start, `recovery_eye_centres` in Recovery::Cascade. Default since it won face found on the validation
   /// clip facemesh (11.6 → 81.8 %) and changed nothing where the eye cascades work
   /// (docs/tracker.md); `false` = the paper's cold start.
   bool face_box_eyes = true;
@@ -192,7 +204,7 @@ struct TrackerConfig {
 /// Sets one TrackerConfig field by name from text, for command lines and tools:
 /// `eye_centres` = darkest|gradient, `face_box_eyes` = 0|1, `eye_refine` = 0|1, `eye_subpixel` = 0|1 (the per-frame
 /// refinement's EyeCentreSearch::subpixel), `pose` = paper|points|points_pitch|fused,
-/// `recovery` = widen|cascade, `mouth_open` = fixed|calibrated, `mouth_margin` = <ES>,
+/// `recovery` = widen|cascade, `recovery_eye_centres` = darkest|gradient, `mouth_open` = fixed|calibrated, `mouth_margin` = <ES>,
 /// `nose_depth` = <ES>, `eye_offset` = <ES>, `eye_opening` = 0|1, `eye_refine_reach` = <ES> (the
 /// per-frame refinement's reach across the eye line, ±0.75× that up and down; 0 < r ≤ 0.5),
 /// `eye_refine_down` = <ES> (its reach below the matched eye alone, 0…0.5). Throws faceover::Error naming the key or the value.
@@ -244,6 +256,9 @@ class FaceTracker {
  private:
   bool locate_eyes(const cv::Mat& bgr, Observation& obs);
   bool cold_start(const cv::Mat& bgr, Observation& obs);
+  /// The cascades, their eyes moved by `locator` (eye_centres at cold start,
+  /// recovery_eye_centres after a loss); sets obs.cold_started and obs.cascade_face.
+  std::optional<CascadeFace> find_face(const cv::Mat& bgr, EyeCentres locator, Observation& obs);
   void measure(const cv::Mat& bgr, Observation& obs);
 
   TrackerConfig config_;
