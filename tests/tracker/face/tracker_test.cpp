@@ -353,6 +353,60 @@ TEST(EyeOpeningOffset, ReportedCentresAreTheIrisMovedDownPerpendicularToTheEyeLi
   }
 }
 
+// EyeReport (issue 12 session 6): the reported centres may start from the templates'
+// match instead of the refined iris. Templates cut 0.05 ES beside the drawn irises (to the
+// image right): on the same face the match lands on the cut point, the refinement moves
+// it back onto the iris; the match report is the match, the mean their midpoint, the iris
+// report the iris, and the measurements (irises, bridge, roll) are the same in all three.
+TEST(EyeReport, MatchAndMeanReportTheTemplatesPositionTheMeasurementsKeepTheIris) {
+  testing::DrawnFace face;
+  const cv::Mat img = face.draw();
+  const double es = face.eye_separation;
+  const cv::Point2d off(0.05 * es, 0);
+  ActorProfile p;
+  p.templates = cut_actor_templates(img, face.left_eye() + off, face.right_eye() + off, TrackerConfig{});
+  ASSERT_TRUE(p.templates.valid());
+  auto run = [&](EyeReport report) {
+    TrackerConfig c;
+    c.eye_report = report;
+    c.eye_opening_offset_per_es = 0;
+    return FaceTracker(c, p).track(img, 0);
+  };
+  const Observation iris = run(EyeReport::Iris), match = run(EyeReport::Match), mean = run(EyeReport::Mean);
+  ASSERT_TRUE(iris.found && match.found && mean.found);
+  for (const auto& [got, want] : {std::pair{iris.left_eye_px, face.left_eye()}, std::pair{iris.right_eye_px, face.right_eye()},
+                                  std::pair{match.left_eye_px, face.left_eye() + off},
+                                  std::pair{match.right_eye_px, face.right_eye() + off},
+                                  std::pair{mean.left_eye_px, face.left_eye() + 0.5 * off},
+                                  std::pair{mean.right_eye_px, face.right_eye() + 0.5 * off}}) {
+    EXPECT_NEAR(got.x, want.x, 1.0) << got << " vs " << want;
+    EXPECT_NEAR(got.y, want.y, 1.0) << got << " vs " << want;
+  }
+  EXPECT_EQ(match.left_eye_px, match.left_match_px);
+  EXPECT_EQ(match.right_eye_px, match.right_match_px);
+  EXPECT_NEAR(cv::norm(mean.left_eye_px - 0.5 * (mean.left_match_px + mean.left_iris_px)), 0, 1e-9);
+  EXPECT_NEAR(cv::norm(mean.right_eye_px - 0.5 * (mean.right_match_px + mean.right_iris_px)), 0, 1e-9);
+  for (const Observation* o : {&match, &mean}) {
+    EXPECT_EQ(o->left_iris_px, iris.left_iris_px);
+    EXPECT_EQ(o->right_iris_px, iris.right_iris_px);
+    EXPECT_EQ(o->bridge_of_nose_px, iris.bridge_of_nose_px);
+    EXPECT_DOUBLE_EQ(o->roll_rad, iris.roll_rad);
+  }
+  // Without the per-frame refinement the match is the iris.
+  TrackerConfig no_refine;
+  no_refine.refine_eyes_every_frame = false;
+  const Observation plain = FaceTracker(no_refine, p).track(img, 0);
+  ASSERT_TRUE(plain.found);
+  EXPECT_EQ(plain.left_match_px, plain.left_iris_px);
+  TrackerConfig c;
+  set_option(c, "eye_report", "mean");
+  EXPECT_EQ(c.eye_report, EyeReport::Mean);
+  set_option(c, "eye_report", "match");
+  EXPECT_EQ(c.eye_report, EyeReport::Match);
+  EXPECT_THROW(set_option(c, "eye_report", "template"), faceover::Error);
+  EXPECT_EQ(TrackerConfig{}.eye_report, EyeReport::Iris);  // not default: mixed on validation
+}
+
 TEST(FusedYaw, EachEstimateDividedByItsGainThenWeighted) {
   TrackerConfig c;
   c.fused_paper_yaw_gain = 0.1;

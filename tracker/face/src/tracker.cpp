@@ -95,6 +95,11 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
     c.eye_opening_offset_per_es = number();
   } else if (key == "eye_opening") {
     c.eye_opening_along = flag();
+  } else if (key == "eye_report") {
+    if (value == "iris") c.eye_report = EyeReport::Iris;
+    else if (value == "match") c.eye_report = EyeReport::Match;
+    else if (value == "mean") c.eye_report = EyeReport::Mean;
+    else bad();
   } else if (key == "eye_refine_reach") {
     const double r = number();
     if (!(r > 0 && r <= 0.5)) bad();
@@ -109,7 +114,7 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
     c.mouth_calibration.open_margin = number();
   } else {
     throw faceover::Error("unknown tracker option '" + key +
-                          "' (eye_centres, recovery_eye_centres, eye_refine, eye_subpixel, face_box_eyes, pose, recovery, mouth_open, mouth_margin, nose_depth, eye_offset, eye_opening, eye_refine_reach, eye_refine_down)");
+                          "' (eye_centres, recovery_eye_centres, eye_refine, eye_subpixel, face_box_eyes, pose, recovery, mouth_open, mouth_margin, nose_depth, eye_offset, eye_opening, eye_report, eye_refine_reach, eye_refine_down)");
   }
 }
 
@@ -277,8 +282,8 @@ bool FaceTracker::locate_eyes(const cv::Mat& bgr, Observation& obs) {
   }
   obs.timings.eyes_us = us_since(t0);
   if (!best || best->score < config_.min_pair_score) return false;
-  obs.left_eye_px = best->left.centre_px;
-  obs.right_eye_px = best->right.centre_px;
+  obs.left_eye_px = obs.left_match_px = best->left.centre_px;
+  obs.right_eye_px = obs.right_match_px = best->right.centre_px;
   if (config_.refine_eyes_every_frame) {
     // The match keeps whatever point the templates were cut at; pulling each frame onto
     // the iris stops a constant offset and slow drift (issue 12).
@@ -445,6 +450,13 @@ Observation FaceTracker::track(const cv::Mat& bgr, uint64_t timestamp_ns) {
       // Only the reported centres move: every stage above (skin sample, head-side row,
       // regions, pose) keeps working from the iris it was built and measured on — moving
       // them too changed the head-side scan and lost yaw on the validation clips.
+      if (config_.eye_report == EyeReport::Match) {
+        obs.left_eye_px = obs.left_match_px;
+        obs.right_eye_px = obs.right_match_px;
+      } else if (config_.eye_report == EyeReport::Mean) {
+        obs.left_eye_px = 0.5 * (obs.left_match_px + obs.left_iris_px);
+        obs.right_eye_px = 0.5 * (obs.right_match_px + obs.right_iris_px);
+      }
       if (config_.eye_opening_along) {
         const cv::Point2d d = obs.left_eye_px - obs.right_eye_px;
         const double es = cv::norm(d);

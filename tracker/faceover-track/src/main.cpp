@@ -54,6 +54,7 @@ constexpr const char* kUsage =
     "                  recovery=widen|cascade, recovery_eye_centres=darkest|gradient,\n"
     "                  mouth_open=fixed|calibrated, mouth_margin=<ES>,\n"
     "                  nose_depth=<ES>, eye_offset=<ES>, eye_subpixel=0|1, eye_opening=0|1,\n"
+    "                  eye_report=iris|match|mean,\n"
     "                  eye_refine_reach=<ES>, eye_refine_down=<ES>\n";
 
 struct UsageError : std::runtime_error {

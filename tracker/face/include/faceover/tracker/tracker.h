@@ -74,6 +74,9 @@ struct Observation {
   /// The tracked iris centres: what the templates are matched on and cut at, and what the
   /// bridge, regions and pose measure from. Equal to left/right_eye_px when the offset is 0.
   cv::Point2d left_iris_px, right_iris_px;
+  /// Where the templates matched, before the per-frame refinement moved them onto the
+  /// irises (equal to the irises with `refine_eyes_every_frame` off).
+  cv::Point2d left_match_px, right_match_px;
   double eye_separation_px = 0;
   HeadSides head_sides;             ///< LH = left_x_px (image left), RH = right_x_px
   cv::Point2d bridge_of_nose_px;    ///< BN: midpoint of the eyes
@@ -108,6 +111,17 @@ enum class Recovery : uint32_t {
 enum class EyeCentres : uint32_t {
   Darkest = 1,  ///< the darkest point of the grey image blurred at iris scale (refine_eye_centre)
   Gradient,     ///< the gradient-voting iris centre (locate_eye_centre), reaching below brows
+};
+
+/// What the reported eye centres (Observation::left_eye_px/right_eye_px) start from,
+/// before eye_opening_along and eye_opening_offset_per_es move them.
+enum class EyeReport : uint32_t {
+  Iris = 1,  ///< the refined iris centres
+  /// The templates' match before the refinement: where the eye patch cut at the cold
+  /// start fits best. The refinement cannot pull it onto a glasses' rim or a drawn dot
+  /// (facemesh's clip), but it keeps any offset the cut had and the template's slips.
+  Match,
+  Mean,      ///< the midpoint of the two
 };
 
 /// How AU26's 0/1 state is decided.
@@ -187,6 +201,10 @@ struct TrackerConfig {
   /// model), which does not move with gaze as the iris does. Like the offset above, only
   /// the reported centres move. `eye_opening=0|1`.
   bool eye_opening_along = false;
+  /// Beyond the paper (issue 12 session 6, not default: mixed on the validation clips,
+  /// docs/tracker.md). Like the two above, only the reported centres change: every
+  /// measurement keeps the irises. `eye_report=iris|match|mean`.
+  EyeReport eye_report = EyeReport::Iris;
   EyeOpeningSearch eye_opening{};
   /// The nose point of PoseMethod::Points: a template cut on the neutral frame this far
   /// below the bridge (perpendicular to the eye line), matched each frame within ±0.2 ×
@@ -205,7 +223,7 @@ struct TrackerConfig {
 /// `eye_centres` = darkest|gradient, `face_box_eyes` = 0|1, `eye_refine` = 0|1, `eye_subpixel` = 0|1 (the per-frame
 /// refinement's EyeCentreSearch::subpixel), `pose` = paper|points|points_pitch|fused,
 /// `recovery` = widen|cascade, `recovery_eye_centres` = darkest|gradient, `mouth_open` = fixed|calibrated, `mouth_margin` = <ES>,
-/// `nose_depth` = <ES>, `eye_offset` = <ES>, `eye_opening` = 0|1, `eye_refine_reach` = <ES> (the
+/// `nose_depth` = <ES>, `eye_offset` = <ES>, `eye_opening` = 0|1, `eye_report` = iris|match|mean, `eye_refine_reach` = <ES> (the
 /// per-frame refinement's reach across the eye line, ±0.75× that up and down; 0 < r ≤ 0.5),
 /// `eye_refine_down` = <ES> (its reach below the matched eye alone, 0…0.5). Throws faceover::Error naming the key or the value.
 void set_option(TrackerConfig& config, const std::string& key, const std::string& value);
