@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include <glm/gtc/matrix_transform.hpp>
+#include <opencv2/core.hpp>
 
 #include "faceover/support/error.h"
 
@@ -117,7 +118,50 @@ Deformer::Deformer(const model::Head& neutral, PuppetryWeights weights)
   cavity_mid_y_ = 0.5f * (lo + hi);
   cavity_half_height_ = 0.5f * (hi - lo);
   weld_groups_ = model::texture_seam_groups(skin);
+  // Each skin vertex's triangles, in index order (a triangle twice where it names the
+  // vertex twice, as compute_normals adds it twice).
+  skin_corner_offsets_.assign(skin.positions.size() + 1, 0);
+  for (uint32_t v : skin.indices) ++skin_corner_offsets_[v + 1];
+  for (size_t v = 0; v < skin.positions.size(); ++v) skin_corner_offsets_[v + 1] += skin_corner_offsets_[v];
+  skin_corner_triangles_.resize(skin.indices.size());
+  std::vector<uint32_t> fill(skin_corner_offsets_.begin(), skin_corner_offsets_.end() - 1);
+  for (size_t i = 0; i < skin.indices.size(); ++i) skin_corner_triangles_[fill[skin.indices[i]]++] = static_cast<uint32_t>(i / 3);
   build_lids();
+}
+
+void Deformer::skin_normals() {
+  auto& skin = posed_.part(Part::Skin).mesh;
+  const auto& p = skin.positions;
+  const auto& idx = skin.indices;
+  const int n_tri = static_cast<int>(idx.size() / 3), n_vtx = static_cast<int>(p.size());
+  face_normals_.resize(static_cast<size_t>(n_tri));
+  normal_sums_.resize(p.size());
+  // The same arithmetic as model::compute_normals, element by element.
+  cv::parallel_for_(cv::Range(0, n_tri), [&](const cv::Range& r) {
+    for (int t = r.start; t < r.end; ++t) {
+      const uint32_t a = idx[3 * t], b = idx[3 * t + 1], c = idx[3 * t + 2];
+      face_normals_[t] = glm::cross(p[b] - p[a], p[c] - p[a]);
+    }
+  });
+  cv::parallel_for_(cv::Range(0, n_vtx), [&](const cv::Range& r) {
+    for (int v = r.start; v < r.end; ++v) {
+      glm::vec3 sum(0.0f);
+      for (uint32_t k = skin_corner_offsets_[v]; k < skin_corner_offsets_[v + 1]; ++k) sum += face_normals_[skin_corner_triangles_[k]];
+      normal_sums_[v] = sum;
+    }
+  });
+  for (const auto& members : weld_groups_) {
+    glm::vec3 sum(0.0f);
+    for (uint32_t i : members) sum += normal_sums_[i];
+    for (uint32_t i : members) normal_sums_[i] = sum;
+  }
+  skin.normals.resize(p.size());
+  cv::parallel_for_(cv::Range(0, n_vtx), [&](const cv::Range& r) {
+    for (int v = r.start; v < r.end; ++v) {
+      const float l = glm::length(normal_sums_[v]);
+      skin.normals[v] = l > 0 ? normal_sums_[v] / l : glm::vec3(0, 0, 1);
+    }
+  });
 }
 
 float Deformer::jaw_follow_at(glm::vec3 p, model::SkinRegion region) const {
@@ -309,7 +353,9 @@ const model::Head& Deformer::deform(const FacePose& pose) {
   control_displacements(pose, jaw, control_d_);
   const auto& skin0 = neutral_.part(Part::Skin).mesh.positions;
   auto& skin = posed_.part(Part::Skin).mesh;
-  for (size_t v = 0; v < skin0.size(); ++v) skin.positions[v] = skin0[v] + skin_displacement(v, control_d_, jaw);
+  cv::parallel_for_(cv::Range(0, static_cast<int>(skin0.size())), [&](const cv::Range& r) {
+    for (int v = r.start; v < r.end; ++v) skin.positions[v] = skin0[v] + skin_displacement(static_cast<size_t>(v), control_d_, jaw);
+  });
   // 3. Lids close by the local gap (see the header), then slide over the eyeballs,
   // never through them.
   float shut[2] = {0.0f, 0.0f};  // per eye, how far its lids are closed (0..1)
@@ -375,12 +421,14 @@ const model::Head& Deformer::deform(const FacePose& pose) {
   const bool turned = glm::angle(head) > 1e-7f;
   if (turned) {
     const glm::mat3 full = glm::mat3_cast(head);
-    for (size_t v = 0; v < skin.positions.size(); ++v) {
-      const float f = head_follow_[v];
-      if (f <= 0.0f) continue;
-      const glm::mat3 r = f >= 1.0f ? full : glm::mat3_cast(glm::slerp(glm::quat(1, 0, 0, 0), head, f));
-      skin.positions[v] = spine_pivot_ + r * (skin.positions[v] - spine_pivot_);
-    }
+    cv::parallel_for_(cv::Range(0, static_cast<int>(skin.positions.size())), [&](const cv::Range& range) {
+      for (int v = range.start; v < range.end; ++v) {
+        const float f = head_follow_[v];
+        if (f <= 0.0f) continue;
+        const glm::mat3 r = f >= 1.0f ? full : glm::mat3_cast(glm::slerp(glm::quat(1, 0, 0, 0), head, f));
+        skin.positions[v] = spine_pivot_ + r * (skin.positions[v] - spine_pivot_);
+      }
+    });
     for (auto& hp : posed_.parts) {
       if (hp.part == Part::Skin) continue;
       for (size_t v = 0; v < hp.mesh.positions.size(); ++v) {
@@ -390,7 +438,7 @@ const model::Head& Deformer::deform(const FacePose& pose) {
     }
   }
   // 7. Skin normals; FDP positions follow their vertices.
-  model::compute_normals(skin, weld_groups_);
+  skin_normals();
   posed_.refresh_fdp_positions();
   if (auto it = posed_.fdps.find("11.5"); it != posed_.fdps.end())
     it->second.position = spine_pivot_ + glm::mat3_cast(head) * (neutral_.fdps.at("11.5").position - spine_pivot_);

@@ -13,6 +13,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "faceover/render/outline.h"
 #include "faceover/support/error.h"
 #include "face_deform_draw.h"
 #include "gl_context.h"
@@ -169,8 +170,6 @@ struct Renderer::Impl {
   GLint cov_u_mvp = -1;
   GLenum cov_read_format = GL_RGBA;
   std::vector<uint8_t> cov_readback;
-  std::vector<glm::vec2> cells_xy;  // near_outline's scratch: each vertex in outline cells
-  std::vector<uint8_t> seen;
   std::vector<uint16_t> sample_bits;  // the CPU coverage's samples, per pixel
   GLuint program = 0, vao = 0;
   GLuint vbo[4] = {0, 0, 0, 0};
@@ -182,6 +181,7 @@ struct Renderer::Impl {
   uint32_t next_texture = 1;
   std::vector<uint8_t> readback;  // bottom row first, as GL returns it
   cv::Mat pixels;                 // rows top first: what render_pixels returns
+  cv::Mat pixels_store;           // width x height; `pixels` is its top-left viewport
   RenderTimes times;
 
   [[nodiscard]] bool msaa() const { return samples > 1 && options.method == Antialiasing::Multisample; }
@@ -383,241 +383,6 @@ ImageRGBA Renderer::render(const std::vector<DrawItem>& items, const Camera& cam
 
 namespace {
 
-// The single-sampled colour's outline, once per render (Antialiasing::Silhouette): a
-// pixel is drawn where its alpha is non-zero; an outline pixel is a drawn one with a
-// 4-neighbour not drawn (the image's edge counts as not drawn), or an undrawn one with
-// a drawn 4-neighbour. Only these pixels read the coverage (blend_edges), so the
-// coverage pass need draw only the triangles that reach them (near_outline). Rows are
-// GL's, bottom first.
-constexpr int kOutlineCell = 2;  // near_outline's grid, in pixels
-struct OutlineMask {
-  int w = 0, h = 0;
-  std::vector<uint8_t> drawn;    // per pixel
-  std::vector<uint32_t> pixels;  // y * w + x of every outline pixel, in row order
-  std::vector<uint8_t> outline;  // per pixel: 1 on the outline
-  int cells_w = 0, cells_h = 0;  // kOutlineCell-pixel cells holding an outline pixel
-  std::vector<uint8_t> cells;
-
-  [[nodiscard]] bool is_drawn(int x, int y) const {
-    return x >= 0 && y >= 0 && x < w && y < h && drawn[static_cast<size_t>(y) * w + x] != 0;
-  }
-  [[nodiscard]] bool any_cell(int x0, int y0, int x1, int y1) const {
-    x0 = std::max(0, x0), y0 = std::max(0, y0), x1 = std::min(cells_w - 1, x1), y1 = std::min(cells_h - 1, y1);
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x)
-        if (cells[static_cast<size_t>(y) * cells_w + x]) return true;
-    return false;
-  }
-};
-
-// A pixel is drawn where its alpha is > 0; a half's bits say so without converting
-// (positive and not NaN: 0x0001..0x7c00, +inf included, as for a float).
-inline bool alpha_drawn(cv::float16_t a) {
-  const uint16_t b = a.bits();
-  return b != 0 && b <= 0x7c00u;
-}
-inline bool alpha_drawn(float a) { return a > 0; }
-
-template <typename T>
-OutlineMask outline_mask(const cv::Mat& rgba) {
-  OutlineMask m;
-  m.w = rgba.cols, m.h = rgba.rows;
-  const int w = m.w, h = m.h;
-  m.drawn.resize(static_cast<size_t>(w) * h);
-  for (int y = 0; y < h; ++y) {
-    const T* row = rgba.ptr<T>(y);
-    uint8_t* d = &m.drawn[static_cast<size_t>(y) * w];
-    for (int x = 0; x < w; ++x) d[x] = alpha_drawn(row[4 * x + 3]) ? 1 : 0;
-  }
-  m.cells_w = (w + kOutlineCell - 1) / kOutlineCell;
-  m.cells_h = (h + kOutlineCell - 1) / kOutlineCell;
-  m.cells.assign(static_cast<size_t>(m.cells_w) * m.cells_h, 0);
-  m.outline.assign(static_cast<size_t>(w) * h, 0);
-  for (int y = 0; y < h; ++y) {
-    const uint8_t* d = &m.drawn[static_cast<size_t>(y) * w];
-    const uint8_t* below = y > 0 ? d - w : nullptr;
-    const uint8_t* above = y + 1 < h ? d + w : nullptr;
-    for (int x = 0; x < w; ++x) {
-      // Outside the image counts as undrawn: a drawn pixel there is on the outline.
-      const uint8_t l = x > 0 ? d[x - 1] : 0, r = x + 1 < w ? d[x + 1] : 0;
-      const uint8_t b = below ? below[x] : 0, a = above ? above[x] : 0;
-      const bool outline = d[x] ? (l & r & b & a) == 0 : (l | r | b | a) != 0;
-      if (!outline) continue;
-      const uint32_t i = static_cast<uint32_t>(y) * static_cast<uint32_t>(w) + static_cast<uint32_t>(x);
-      m.pixels.push_back(i);
-      m.outline[i] = 1;
-      m.cells[static_cast<size_t>(y / kOutlineCell) * m.cells_w + x / kOutlineCell] = 1;
-    }
-  }
-  return m;
-}
-
-// Antialiasing::Silhouette's last step, on the single-sampled colour `rgba` (CV_16FC4 or
-// CV_32FC4, premultiplied), its outline `mask` and the silhouette's coverage of each of
-// the mask's outline pixels, `coverage[k]` for mask.pixels[k] (1 = every sample covered;
-// 0 also where no triangle near the outline was counted).
-// Only the outline's pixels change, so the band need only reach about a pixel inside
-// it: a drawn one is scaled by its coverage, an undrawn one takes the mean
-// unpremultiplied colour of its drawn 4-neighbours times its coverage. A drawn pixel
-// with no coverage (outside the band) is left as drawn.
-template <typename T>
-void blend_edges(cv::Mat& rgba, const OutlineMask& mask, const std::vector<float>& coverage) {
-  auto px = [&](int x, int y) { return rgba.ptr<T>(y) + 4 * x; };
-  struct Fill {
-    T* p;
-    float rgb[3];
-    float c;
-  };
-  std::vector<Fill> fills;  // undrawn outline pixels, written after every one is read
-  for (size_t k = 0; k < mask.pixels.size(); ++k) {
-    const uint32_t i = mask.pixels[k];
-    const float c = coverage[k];
-    if (c <= 0.0f || c >= 1.0f) continue;
-    const int x = static_cast<int>(i % static_cast<uint32_t>(mask.w)), y = static_cast<int>(i / static_cast<uint32_t>(mask.w));
-    T* p = px(x, y);
-    if (mask.drawn[i]) {
-      // scaling keeps the unpremultiplied colour an undrawn neighbour reads below
-      for (int e = 0; e < 4; ++e) p[e] = T(static_cast<float>(p[e]) * c);
-      continue;
-    }
-    const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
-    Fill f{p, {0, 0, 0}, c};
-    int n = 0;
-    for (int j = 0; j < 4; ++j) {
-      if (!mask.is_drawn(nx[j], ny[j])) continue;
-      const T* q = px(nx[j], ny[j]);
-      const float qa = static_cast<float>(q[3]);
-      for (int e = 0; e < 3; ++e) f.rgb[e] += static_cast<float>(q[e]) / qa;
-      ++n;
-    }
-    for (float& v : f.rgb) v /= static_cast<float>(n);  // n >= 1: an undrawn outline pixel
-    fills.push_back(f);
-  }
-  for (const Fill& f : fills) {
-    for (int i = 0; i < 3; ++i) f.p[i] = T(f.rgb[i] * f.c);
-    f.p[3] = T(f.c);
-  }
-}
-
-// The triangles of `indices` whose screen bounding box (through `mvp` onto a w x h
-// viewport) touches a cell of `mask` holding an outline pixel; a triangle with a vertex
-// behind the eye is kept (the rasteriser clips it). A triangle covering a sample of a
-// pixel has that pixel in its box, so every triangle that covers an outline pixel is
-// kept. Each vertex is projected once, on first use (`cells_xy`/`seen`: scratch).
-std::vector<uint32_t> near_outline(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices,
-                                   const glm::mat4& mvp, int w, int h, const OutlineMask& mask,
-                                   std::vector<glm::vec2>& cells_xy, std::vector<uint8_t>& seen) {
-  constexpr uint8_t kUnseen = 0, kInFront = 1, kBehind = 2;
-  cells_xy.resize(positions.size());
-  seen.assign(positions.size(), kUnseen);
-  std::vector<uint32_t> out;
-  out.reserve(indices.size() / 2);
-  const float sx = 0.5f * static_cast<float>(w) / kOutlineCell, sy = 0.5f * static_cast<float>(h) / kOutlineCell;
-  for (size_t t = 0; t + 2 < indices.size(); t += 3) {
-    float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
-    bool behind = false;
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t v = indices[t + k];
-      if (seen[v] == kUnseen) {
-        const glm::vec4 c = mvp * glm::vec4(positions[v], 1.0f);
-        seen[v] = c.w <= 0 ? kBehind : kInFront;
-        if (c.w > 0) cells_xy[v] = glm::vec2((c.x / c.w + 1.0f) * sx, (c.y / c.w + 1.0f) * sy);
-      }
-      if (seen[v] == kBehind) {
-        behind = true;
-        break;
-      }
-      const glm::vec2 p = cells_xy[v];
-      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
-    }
-    // A box off the viewport covers nothing; clamp before converting to int.
-    const auto cw = static_cast<float>(mask.cells_w), ch = static_cast<float>(mask.cells_h);
-    const bool take = behind || (x1 >= 0 && y1 >= 0 && x0 < cw && y0 < ch &&
-                                 mask.any_cell(static_cast<int>(std::floor(std::max(x0, 0.0f))),
-                                               static_cast<int>(std::floor(std::max(y0, 0.0f))),
-                                               static_cast<int>(std::floor(std::min(x1, cw))),
-                                               static_cast<int>(std::floor(std::min(y1, ch)))));
-    if (take) out.insert(out.end(), indices.begin() + static_cast<std::ptrdiff_t>(t),
-                         indices.begin() + static_cast<std::ptrdiff_t>(t + 3));
-  }
-  return out;
-}
-
-// The sample positions of `n` x `n` samples inside a pixel (offsets from its lower-left
-// corner, GL window coordinates): for 2 x 2 the standard 4x multisample pattern (a
-// rotated grid, llvmpipe's and Direct3D's), otherwise an n-rooks grid (every sample on
-// its own row and column, so a near-vertical or near-horizontal edge gets n^2 levels).
-std::vector<glm::vec2> sample_positions(int n) {
-  if (n == 2) return {{0.375f, 0.125f}, {0.875f, 0.375f}, {0.125f, 0.625f}, {0.625f, 0.875f}};
-  std::vector<glm::vec2> out;
-  const auto fn = static_cast<float>(n);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i)
-      out.emplace_back((static_cast<float>(i) + (static_cast<float>(j) + 0.5f) / fn) / fn,
-                       (static_cast<float>(j) + (static_cast<float>(i) + 0.5f) / fn) / fn);
-  return out;
-}
-
-// The silhouette's coverage at the outline pixels of `mask`, counted on the CPU: each
-// outline pixel's samples (sample_positions) tested against the triangles of `indices`
-// whose screen box touches an outline cell (projected through `mvp` onto the w x h
-// viewport, each vertex once), culled as GL culls them, no depth test. Sample bits are
-// OR-ed into `bits` (per pixel). Returns false, counting nothing, when such a triangle
-// has a vertex outside the clip volume's depth range or behind the eye (GL would clip
-// it: the GL pass is then the exact one).
-bool count_outline_samples(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices,
-                           const glm::mat4& mvp, bool cull_back_faces, int w, int h, const OutlineMask& mask,
-                           const std::vector<glm::vec2>& samples, std::vector<uint16_t>& bits,
-                           std::vector<glm::vec2>& window_xy, std::vector<uint8_t>& seen, size_t& triangles) {
-  constexpr uint8_t kUnseen = 0, kInside = 1, kClipped = 2;
-  window_xy.resize(positions.size());
-  seen.assign(positions.size(), kUnseen);
-  const float sx = 0.5f * static_cast<float>(w), sy = 0.5f * static_cast<float>(h);
-  const auto all = static_cast<uint16_t>((1u << samples.size()) - 1);
-  for (size_t t = 0; t + 2 < indices.size(); t += 3) {
-    glm::vec2 v[3];
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t i = indices[t + k];
-      if (seen[i] == kUnseen) {
-        const glm::vec4 c = mvp * glm::vec4(positions[i], 1.0f);
-        const bool inside = c.w > 0 && c.z >= -c.w && c.z <= c.w;
-        seen[i] = inside ? kInside : kClipped;
-        // Snapped as rasterisers snap vertices: to 1/256 pixel (8 sub-pixel bits).
-        if (inside)
-          window_xy[i] = glm::round(glm::vec2((c.x / c.w + 1.0f) * sx, (c.y / c.w + 1.0f) * sy) * 256.0f) / 256.0f;
-      }
-      if (seen[i] == kClipped) return false;
-      v[k] = window_xy[i];
-    }
-    const float area = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[1].y - v[0].y) * (v[2].x - v[0].x);
-    if (area == 0.0f || (cull_back_faces && area < 0.0f)) continue;  // counter-clockwise is front
-    const float x0 = std::min({v[0].x, v[1].x, v[2].x}), x1 = std::max({v[0].x, v[1].x, v[2].x});
-    const float y0 = std::min({v[0].y, v[1].y, v[2].y}), y1 = std::max({v[0].y, v[1].y, v[2].y});
-    if (x1 < 0 || y1 < 0 || x0 >= static_cast<float>(w) || y0 >= static_cast<float>(h)) continue;
-    const int px0 = std::max(0, static_cast<int>(std::floor(x0))), px1 = std::min(w - 1, static_cast<int>(std::floor(x1)));
-    const int py0 = std::max(0, static_cast<int>(std::floor(y0))), py1 = std::min(h - 1, static_cast<int>(std::floor(y1)));
-    if (!mask.any_cell(px0 / kOutlineCell, py0 / kOutlineCell, px1 / kOutlineCell, py1 / kOutlineCell)) continue;
-    ++triangles;
-    // Edge functions, each >= 0 inside a counter-clockwise triangle (all <= 0 inside a
-    // clockwise one, drawn when nothing is culled).
-    const float sign = area > 0 ? 1.0f : -1.0f;
-    auto edge = [&](const glm::vec2& a, const glm::vec2& b, const glm::vec2& p) {
-      return sign * ((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x));
-    };
-    for (int y = py0; y <= py1; ++y)
-      for (int x = px0; x <= px1; ++x) {
-        const size_t i = static_cast<size_t>(y) * w + x;
-        if (!mask.outline[i] || bits[i] == all) continue;
-        for (size_t s = 0; s < samples.size(); ++s) {
-          const glm::vec2 p(static_cast<float>(x) + samples[s].x, static_cast<float>(y) + samples[s].y);
-          if (edge(v[0], v[1], p) >= 0 && edge(v[1], v[2], p) >= 0 && edge(v[2], v[0], p) >= 0)
-            bits[i] = static_cast<uint16_t>(bits[i] | (1u << s));
-        }
-      }
-  }
-  return true;
-}
-
 // The triangles item k draws, and those its silhouette coverage counts (checked).
 const std::vector<uint32_t>& drawn_triangles_of(const std::vector<DrawItem>& items, size_t k) {
   return items[k].indices ? *items[k].indices : items[k].mesh->indices;
@@ -630,15 +395,6 @@ const std::vector<uint32_t>& coverage_triangles_of(const std::vector<DrawItem>& 
   for (uint32_t i : given)
     if (i >= it.mesh->positions.size()) throw Error("render: draw item " + std::to_string(k) + ": coverage index out of range");
   return given;
-}
-
-OutlineMask outline_of(const cv::Mat& rgba) {
-  return rgba.depth() == CV_16F ? outline_mask<cv::float16_t>(rgba) : outline_mask<float>(rgba);
-}
-
-void apply_silhouette_coverage(cv::Mat& rgba, const OutlineMask& mask, const std::vector<float>& coverage) {
-  if (rgba.depth() == CV_16F) blend_edges<cv::float16_t>(rgba, mask, coverage);
-  else blend_edges<float>(rgba, mask, coverage);
 }
 
 }  // namespace
@@ -772,7 +528,7 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
     d.times.colour_pass_us = us(t0, tc);
     read_colour();
     gl_rows = cv::Mat(h, w, half ? CV_16FC4 : CV_32FC4, d.readback.data());
-    outline = outline_of(gl_rows);
+    outline = outline_mask(gl_rows);
     coverage_start = Clock::now();
     d.times.colour_readback_us = us(tc, coverage_start);
     coverage_by_gl = !d.options.coverage_on_cpu ||
@@ -784,10 +540,11 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
       const std::vector<glm::vec2> samples = sample_positions(d.options.antialias);
       for (size_t k = 0; k < items.size() && !coverage_by_gl; ++k) {
         const DrawItem& it = items[k];
-        const std::vector<uint32_t>& given = coverage_triangles_of(items, k);
         const glm::mat4 mvp = camera.projection * camera.view * it.model;
-        coverage_by_gl = !count_outline_samples(it.mesh->positions, given, mvp, it.cull_back_faces, w, h, outline,
-                                                samples, d.sample_bits, d.cells_xy, d.seen, d.times.coverage_triangles);
+        const NearOutline near = triangles_near_outline(it.mesh->positions, coverage_triangles_of(items, k), mvp, w, h, outline);
+        coverage_by_gl = near.clipped;
+        if (!coverage_by_gl)
+          d.times.coverage_triangles += count_outline_samples(near, it.cull_back_faces, outline, samples, d.sample_bits);
       }
       if (!coverage_by_gl) {
         coverage.resize(outline.pixels.size());
@@ -817,7 +574,8 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
       const std::vector<uint32_t>* given = &coverage_triangles_of(items, k);
       const glm::mat4 mvp = camera.projection * camera.view * it.model;
       if (d.options.coverage_at_outline_only && !it.deformed) {
-        narrowed[k] = near_outline(it.mesh->positions, *given, mvp, w, h, outline, d.cells_xy, d.seen);
+        for (const NearOutline::Triangle& tri : triangles_near_outline(it.mesh->positions, *given, mvp, w, h, outline).triangles)
+          narrowed[k].insert(narrowed[k].end(), given->begin() + tri.first, given->begin() + tri.first + 3);
         given = &narrowed[k];
       }
       const std::vector<uint32_t>& indices = *given;
@@ -869,7 +627,19 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
       for (size_t k = 0; k < outline.pixels.size(); ++k)
         coverage[k] = static_cast<float>(d.cov_readback[static_cast<size_t>(outline.pixels[k]) * channels]) / 255.0f;
     }
-    apply_silhouette_coverage(gl_rows, outline, coverage);
+    blend_outline(gl_rows, outline, coverage);
+  }
+  const int out_type = d.options.precision == Precision::Half ? CV_16FC4 : CV_32FC4;
+  if (d.scale() == 1 && gl_rows.type() == out_type) {
+    // Flipped straight into a buffer of the full target size, made once: the viewport
+    // changes size every tick and a new image each time costs page faults.
+    if (d.pixels_store.empty()) d.pixels_store.create(d.height, d.width, out_type);
+    d.pixels = d.pixels_store(cv::Rect(0, 0, w, h));
+    cv::flip(gl_rows, d.pixels, 0);
+    d.times.draw_us = us(t0, t1);
+    d.times.resolve_us = us(t1, t2);
+    d.times.readback_us = us(t2, Clock::now());
+    return d.pixels;
   }
   cv::Mat full;
   cv::flip(gl_rows, full, 0);

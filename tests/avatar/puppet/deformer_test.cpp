@@ -7,6 +7,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 
 #include "faceover/render/renderer.h"
 #include "faceover/support/error.h"
@@ -276,6 +277,29 @@ TEST_P(DeformerTest, DeformationIsRepeatable) {
   const auto first = d.deform(pose).part(Part::Skin).mesh.positions;
   d.deform(FacePose{});
   EXPECT_EQ(d.deform(pose).part(Part::Skin).mesh.positions, first);
+}
+
+// The skin is posed and its normals summed on several threads: the result must be what
+// one thread and model::compute_normals give, bit for bit (lockstep layers depend on it).
+TEST_P(DeformerTest, ParallelPosingMatchesOneThreadAndComputeNormalsBitForBit) {
+  Deformer d = make();
+  FacePose pose = open_jaw(d.fapu(), 300);
+  pose.head_rotation_rad = glm::vec3(0.1f, -0.3f, 0.05f);  // the head turn's loop too
+  const render::Mesh many = d.deform(pose).part(Part::Skin).mesh;
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  Deformer one = make();
+  const render::Mesh single = one.deform(pose).part(Part::Skin).mesh;
+  cv::setNumThreads(threads);
+  EXPECT_EQ(many.positions, single.positions);
+  EXPECT_EQ(many.normals, single.normals);
+  render::Mesh reference = many;
+  model::compute_normals(reference, true);
+  ASSERT_EQ(reference.normals.size(), many.normals.size());
+  size_t differ = 0;
+  for (size_t v = 0; v < many.normals.size(); ++v) differ += reference.normals[v] != many.normals[v];
+  EXPECT_EQ(differ, 0u);
+  EXPECT_NE(many.normals, testing::generic_head().part(Part::Skin).mesh.normals) << "the pose must move the normals";
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, DeformerTest, ::testing::Values(WeightMethod::Barycentric, WeightMethod::Smooth),

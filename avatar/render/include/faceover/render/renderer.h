@@ -259,7 +259,9 @@ class Renderer {
                    glm::vec4 clear = glm::vec4(0.0f), const Lighting& lighting = Lighting{});
   /// The same, returning the pixels as they were read back, rows top first: CV_16FC4
   /// for Precision::Half (no float conversion anywhere), CV_32FC4 for Float32. The
-  /// matrix is valid until the next render call (its buffer is reused).
+  /// matrix is valid until the next render call: it is a view into a buffer of the
+  /// target's size that every render reuses (its rows are not contiguous when the
+  /// viewport is narrower than the target).
   cv::Mat render_pixels(const std::vector<DrawItem>& items, const Camera& camera,
                         glm::vec4 clear = glm::vec4(0.0f), const Lighting& lighting = Lighting{});
   /// The stages of the last render.
