@@ -187,7 +187,10 @@ struct AvatarLayer::State {
     renderer->set_viewport(covered.width, covered.height);
     // The head is closed towards the camera: culling what faces away saves the
     // rasteriser a third of its work.
-    std::vector<render::DrawItem> items = view->draw_items(model);
+    // Lit at the vertices: the live mesh's triangles are a few pixels at the default
+    // 1080p head, where that cannot be told from per-pixel lighting, and on llvmpipe it
+    // takes about a fifth off the draw (docs/performance.md).
+    std::vector<render::DrawItem> items = view->draw_items(model, render::Shading::LambertPerVertex);
     const render::Camera camera = crop(framing, covered).camera;
     // The silhouette's coverage needs no band of triangles from here: the renderer
     // counts the samples of the outline's pixels against the triangles that reach them.

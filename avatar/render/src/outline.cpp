@@ -24,10 +24,10 @@ glm::vec2 snap(float x, float y) {
 
 bool OutlineMask::any_cell(int x0, int y0, int x1, int y1) const {
   x0 = std::max(0, x0), y0 = std::max(0, y0), x1 = std::min(cells_w - 1, x1), y1 = std::min(cells_h - 1, y1);
-  for (int y = y0; y <= y1; ++y)
-    for (int x = x0; x <= x1; ++x)
-      if (cells[static_cast<size_t>(y) * cells_w + x]) return true;
-  return false;
+  if (x0 > x1 || y0 > y1) return false;
+  // Four look-ups in the summed-area table, whatever the box's size.
+  const auto at = [&](int x, int y) { return cells_sum.ptr<int32_t>(y)[x]; };
+  return at(x1 + 1, y1 + 1) - at(x0, y1 + 1) - at(x1 + 1, y0) + at(x0, y0) > 0;
 }
 
 OutlineMask outline_mask(const cv::Mat& rgba) {
@@ -64,6 +64,7 @@ OutlineMask outline_mask(const cv::Mat& rgba) {
     m.pixels[k] = static_cast<uint32_t>(p.y) * static_cast<uint32_t>(m.w) + static_cast<uint32_t>(p.x);
     m.cells[static_cast<size_t>(p.y / kOutlineCell_px) * m.cells_w + p.x / kOutlineCell_px] = 1;
   }
+  cv::integral(cv::Mat(m.cells_h, m.cells_w, CV_8UC1, m.cells.data()), m.cells_sum, CV_32S);
   return m;
 }
 
@@ -71,8 +72,29 @@ NearOutline triangles_near_outline(const std::vector<glm::vec3>& positions, cons
                                    const glm::mat4& mvp, int w, int h, const OutlineMask& mask) {
   const size_t n = indices.size() / 3;
   const float sx = 0.5f * static_cast<float>(w), sy = 0.5f * static_cast<float>(h);
+  // Each vertex the triangles use is projected once (a few thousand of the dense mesh's
+  // tens of thousands), the list in first-use order.
+  std::vector<uint8_t> used(positions.size(), 0);
+  std::vector<uint32_t> vertices;
+  vertices.reserve(indices.size() / 4);
+  for (size_t i = 0; i < 3 * n; ++i)
+    if (!used[indices[i]]) {
+      used[indices[i]] = 1;
+      vertices.push_back(indices[i]);
+    }
+  constexpr uint8_t kInside = 1, kClipped = 2, kBehind = 3;  // `used` reused as the state
+  std::vector<glm::vec2> window(positions.size());
+  cv::parallel_for_(cv::Range(0, static_cast<int>(vertices.size())), [&](const cv::Range& r) {
+    for (int k = r.start; k < r.end; ++k) {
+      const uint32_t v = vertices[static_cast<size_t>(k)];
+      const glm::vec4 p = mvp * glm::vec4(positions[v], 1.0f);
+      used[v] = p.w <= 0 ? kBehind : (p.z >= -p.w && p.z <= p.w ? kInside : kClipped);
+      if (p.w > 0) window[v] = snap((p.x / p.w + 1.0f) * sx, (p.y / p.w + 1.0f) * sy);
+    }
+  });
+  bool clipped = false;
+  for (uint32_t v : vertices) clipped = clipped || used[v] != kInside;
   std::vector<std::vector<NearOutline::Triangle>> kept(kTriangleChunks);
-  std::vector<uint8_t> clipped(kTriangleChunks, 0);
   cv::parallel_for_(cv::Range(0, kTriangleChunks), [&](const cv::Range& chunks) {
     for (int c = chunks.start; c < chunks.end; ++c) {
       const size_t t0 = n * static_cast<size_t>(c) / kTriangleChunks, t1 = n * static_cast<size_t>(c + 1) / kTriangleChunks;
@@ -80,15 +102,9 @@ NearOutline triangles_near_outline(const std::vector<glm::vec3>& positions, cons
         NearOutline::Triangle tri;
         tri.first = static_cast<uint32_t>(3 * t);
         for (int k = 0; k < 3; ++k) {
-          // A vertex is projected by each of its triangles, the same arithmetic each
-          // time: no shared scratch between the workers.
-          const glm::vec4 p = mvp * glm::vec4(positions[indices[3 * t + k]], 1.0f);
-          if (!(p.w > 0 && p.z >= -p.w && p.z <= p.w)) clipped[c] = 1;
-          if (p.w <= 0) {
-            tri.projected = false;
-            continue;
-          }
-          tri.window_xy[k] = snap((p.x / p.w + 1.0f) * sx, (p.y / p.w + 1.0f) * sy);
+          const uint32_t v = indices[3 * t + static_cast<size_t>(k)];
+          if (used[v] == kBehind) tri.projected = false;
+          else tri.window_xy[k] = window[v];
         }
         if (tri.projected) {
           const glm::vec2* v = tri.window_xy;
@@ -106,10 +122,8 @@ NearOutline triangles_near_outline(const std::vector<glm::vec3>& positions, cons
     }
   });
   NearOutline out;
-  for (int c = 0; c < kTriangleChunks; ++c) {
-    out.triangles.insert(out.triangles.end(), kept[c].begin(), kept[c].end());
-    out.clipped = out.clipped || clipped[c] != 0;
-  }
+  out.clipped = clipped;
+  for (int c = 0; c < kTriangleChunks; ++c) out.triangles.insert(out.triangles.end(), kept[c].begin(), kept[c].end());
   return out;
 }
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <string>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -134,6 +135,62 @@ void main() {
 
 namespace {
 
+// Shading::LambertPerVertex: the same lights at the vertices, interpolated (Gouraud).
+// The fragment shader then interpolates 6 or 9 values instead of 9 and does no
+// normalize and no dot products: on llvmpipe, where the shader runs per 4x4 block for
+// every block a triangle touches, about a fifth of the colour pass (docs/performance.md).
+// TWO_SIDED (items drawn without culling) also passes the back side's lighting.
+const char* kPerVertexVertexShader = R"(
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in vec3 a_nrm;
+layout(location = 2) in vec2 a_uv;
+layout(location = 3) in vec4 a_col;
+uniform mat4 u_mvp;
+uniform mat3 u_normal_matrix;
+uniform vec3 u_key_dir;
+uniform vec3 u_key_colour;
+uniform vec3 u_fill_dir;
+uniform vec3 u_fill_colour;
+uniform vec3 u_ambient;
+out vec2 v_uv;
+out vec4 v_col;
+#ifdef TWO_SIDED
+out vec3 v_back;
+#endif
+vec3 light(vec3 n) {
+  return u_ambient + u_key_colour * max(dot(n, u_key_dir), 0.0) + u_fill_colour * max(dot(n, u_fill_dir), 0.0);
+}
+void main() {
+  gl_Position = u_mvp * vec4(a_pos, 1.0);
+  vec3 n = normalize(u_normal_matrix * a_nrm);
+  v_uv = a_uv;
+  v_col = vec4(a_col.rgb * light(n), a_col.a);
+#ifdef TWO_SIDED
+  v_back = a_col.rgb * light(-n);
+#endif
+}
+)";
+
+const char* kPerVertexFragmentShader = R"(
+precision highp float;
+in vec2 v_uv;
+in vec4 v_col;
+#ifdef TWO_SIDED
+in vec3 v_back;
+#endif
+uniform sampler2D u_tex;
+uniform int u_has_tex;
+out vec4 o_colour;
+void main() {
+  vec4 c = v_col;
+#ifdef TWO_SIDED
+  if (!gl_FrontFacing) c.rgb = v_back;
+#endif
+  if (u_has_tex == 1) c *= texture(u_tex, v_uv);
+  o_colour = c;
+}
+)";
+
 // The silhouette pass: where any drawn triangle covers a sample, nothing else.
 const char* kCoverageVertexShader = R"(#version 300 es
 layout(location = 0) in vec3 a_pos;
@@ -171,11 +228,30 @@ struct Renderer::Impl {
   GLenum cov_read_format = GL_RGBA;
   std::vector<uint8_t> cov_readback;
   std::vector<uint16_t> sample_bits;  // the CPU coverage's samples, per pixel
-  GLuint program = 0, vao = 0;
+  // A surface program and its uniforms (-1 where it has none: GL ignores those).
+  struct Surface {
+    GLuint id = 0;
+    GLint u_mvp = -1, u_nmat = -1, u_tex = -1, u_has_tex = -1, u_lit = -1;
+    GLint u_key_dir = -1, u_key_colour = -1, u_fill_dir = -1, u_fill_colour = -1, u_ambient = -1;
+    void link(const char* vertex, const char* fragment) {
+      id = link_program(vertex, fragment);
+      u_mvp = glGetUniformLocation(id, "u_mvp");
+      u_nmat = glGetUniformLocation(id, "u_normal_matrix");
+      u_tex = glGetUniformLocation(id, "u_tex");
+      u_has_tex = glGetUniformLocation(id, "u_has_tex");
+      u_lit = glGetUniformLocation(id, "u_lit");
+      u_key_dir = glGetUniformLocation(id, "u_key_dir");
+      u_key_colour = glGetUniformLocation(id, "u_key_colour");
+      u_fill_dir = glGetUniformLocation(id, "u_fill_dir");
+      u_fill_colour = glGetUniformLocation(id, "u_fill_colour");
+      u_ambient = glGetUniformLocation(id, "u_ambient");
+    }
+  };
+  Surface per_pixel;                 // Unlit and Lambert
+  Surface per_vertex[2];             // LambertPerVertex: [0] culled (front only), [1] two-sided
+  GLuint vao = 0;
   GLuint vbo[4] = {0, 0, 0, 0};
   GLuint ibo = 0;
-  GLint u_mvp = -1, u_nmat = -1, u_tex = -1, u_has_tex = -1, u_lit = -1;
-  GLint u_key_dir = -1, u_key_colour = -1, u_fill_dir = -1, u_fill_colour = -1, u_ambient = -1;
   GLenum read_type = GL_FLOAT;  // what glReadPixels reads fbo as
   std::map<uint32_t, GLuint> textures;
   uint32_t next_texture = 1;
@@ -256,17 +332,11 @@ struct Renderer::Impl {
     }
     check_gl("creating the render targets");
 
-    program = link_program(kVertexShader, kFragmentShader);
-    u_mvp = glGetUniformLocation(program, "u_mvp");
-    u_nmat = glGetUniformLocation(program, "u_normal_matrix");
-    u_tex = glGetUniformLocation(program, "u_tex");
-    u_has_tex = glGetUniformLocation(program, "u_has_tex");
-    u_lit = glGetUniformLocation(program, "u_lit");
-    u_key_dir = glGetUniformLocation(program, "u_key_dir");
-    u_key_colour = glGetUniformLocation(program, "u_key_colour");
-    u_fill_dir = glGetUniformLocation(program, "u_fill_dir");
-    u_fill_colour = glGetUniformLocation(program, "u_fill_colour");
-    u_ambient = glGetUniformLocation(program, "u_ambient");
+    per_pixel.link(kVertexShader, kFragmentShader);
+    for (int two_sided = 0; two_sided < 2; ++two_sided) {
+      const std::string head = std::string("#version 300 es\n") + (two_sided ? "#define TWO_SIDED\n" : "");
+      per_vertex[two_sided].link((head + kPerVertexVertexShader).c_str(), (head + kPerVertexFragmentShader).c_str());
+    }
     glGenVertexArrays(1, &vao);
     glGenBuffers(4, vbo);
     glGenBuffers(1, &ibo);
@@ -298,7 +368,8 @@ Renderer::~Renderer() {
   glDeleteBuffers(4, impl_->vbo);
   glDeleteBuffers(1, &impl_->ibo);
   glDeleteVertexArrays(1, &impl_->vao);
-  glDeleteProgram(impl_->program);
+  glDeleteProgram(impl_->per_pixel.id);
+  for (const auto& p : impl_->per_vertex) glDeleteProgram(p.id);
   if (impl_->cov_program) glDeleteProgram(impl_->cov_program);
   for (GLuint rb : {impl_->colour_rb, impl_->depth_rb, impl_->ms_colour_rb, impl_->ms_depth_rb, impl_->cov_ms_rb,
                     impl_->cov_rb})
@@ -417,17 +488,19 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
   glClearColor(clear.r, clear.g, clear.b, clear.a);
   glClearDepthf(1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glUseProgram(d.program);
   glBindVertexArray(d.vao);
   lighting.validate();
   const glm::vec3 key_dir = glm::normalize(lighting.key.direction_to_light);
   const glm::vec3 fill_dir = glm::normalize(lighting.fill.direction_to_light);
-  glUniform3fv(d.u_key_dir, 1, glm::value_ptr(key_dir));
-  glUniform3fv(d.u_key_colour, 1, glm::value_ptr(lighting.key.colour));
-  glUniform3fv(d.u_fill_dir, 1, glm::value_ptr(fill_dir));
-  glUniform3fv(d.u_fill_colour, 1, glm::value_ptr(lighting.fill.colour));
-  glUniform3fv(d.u_ambient, 1, glm::value_ptr(lighting.ambient));
-  glUniform1i(d.u_tex, 0);
+  for (Impl::Surface* p : {&d.per_pixel, &d.per_vertex[0], &d.per_vertex[1]}) {
+    glUseProgram(p->id);
+    glUniform3fv(p->u_key_dir, 1, glm::value_ptr(key_dir));
+    glUniform3fv(p->u_key_colour, 1, glm::value_ptr(lighting.key.colour));
+    glUniform3fv(p->u_fill_dir, 1, glm::value_ptr(fill_dir));
+    glUniform3fv(p->u_fill_colour, 1, glm::value_ptr(lighting.fill.colour));
+    glUniform3fv(p->u_ambient, 1, glm::value_ptr(lighting.ambient));
+    glUniform1i(p->u_tex, 0);
+  }
 
   auto attrib = [&](GLuint index, GLuint buffer, const void* data, size_t count, int comps, glm::vec4 fallback) {
     if (count == 0) {
@@ -453,7 +526,10 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
         if (i >= m.positions.size()) throw Error("render: draw item " + std::to_string(k) + ": index override out of range");
     }
     if (indices.empty()) continue;
-    if (it.shading == Shading::Lambert && m.normals.empty())
+    if (it.shading != Shading::Unlit && it.shading != Shading::Lambert && it.shading != Shading::LambertPerVertex)
+      throw Error("render: draw item " + std::to_string(k) + " has an unknown shading");
+    const bool lit = it.shading != Shading::Unlit;
+    if (lit && m.normals.empty())
       throw Error("render: draw item " + std::to_string(k) + " is lit but its mesh has no normals");
     GLuint tex = 0;
     if (it.texture_id != 0) {
@@ -464,10 +540,15 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
     }
     const glm::mat4 mvp = camera.projection * camera.view * it.model;
     const glm::mat3 nmat = glm::transpose(glm::inverse(glm::mat3(it.model)));
-    glUniformMatrix4fv(d.u_mvp, 1, GL_FALSE, glm::value_ptr(mvp));
-    glUniformMatrix3fv(d.u_nmat, 1, GL_FALSE, glm::value_ptr(nmat));
-    glUniform1i(d.u_has_tex, tex ? 1 : 0);
-    glUniform1i(d.u_lit, it.shading == Shading::Lambert ? 1 : 0);
+    // Posed on the GPU, an item is lit per pixel whatever it asks (face_deform.h).
+    const Impl::Surface& surface = it.shading == Shading::LambertPerVertex && !it.deformed
+                                       ? d.per_vertex[it.cull_back_faces ? 0 : 1]
+                                       : d.per_pixel;
+    glUseProgram(surface.id);
+    glUniformMatrix4fv(surface.u_mvp, 1, GL_FALSE, glm::value_ptr(mvp));
+    glUniformMatrix3fv(surface.u_nmat, 1, GL_FALSE, glm::value_ptr(nmat));
+    glUniform1i(surface.u_has_tex, tex ? 1 : 0);
+    glUniform1i(surface.u_lit, lit ? 1 : 0);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, tex);
 
@@ -494,10 +575,9 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
     else glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     if (it.deformed) {
       DeformDraw::draw(*it.deformed, *it.deform_state,
-                       DrawUniforms{mvp, nmat, tex != 0, it.shading == Shading::Lambert, key_dir, lighting.key.colour,
+                       DrawUniforms{mvp, nmat, tex != 0, lit, key_dir, lighting.key.colour,
                                     fill_dir, lighting.fill.colour, lighting.ambient},
                        it.indices, false);
-      glUseProgram(d.program);
       glBindVertexArray(d.vao);
       continue;
     }

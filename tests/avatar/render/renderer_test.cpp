@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -398,6 +399,84 @@ TEST(Renderer, KeyFillAndAmbientAddInLinearLight) {
   lighting.fill.direction_to_light = {0, 0, -1};
   const PixelRGBA back = r.render({it}, cam, glm::vec4(0), lighting).pixel(1, 1);
   EXPECT_NEAR(back.r, 0.05f + 0.6f * std::cos(1.0f), 1e-4f);
+}
+
+TEST(Renderer, PerVertexLightingEqualsPerPixelOnAFlatSurfaceFrontAndBack) {
+  Renderer r(4, 4);
+  const Mesh q = quad(-1, -1, 1, 1);
+  Lighting lighting;
+  lighting.key = {{0, std::sin(1.0f), std::cos(1.0f)}, {0.6f, 0.5f, 0.4f}};
+  lighting.fill = {{std::sin(0.5f), 0, -std::cos(0.5f)}, {0.2f, 0.3f, 0.1f}};  // lights the back
+  for (float eye_z : {2.0f, -2.0f}) {
+    const Camera cam = Camera::orthographic({0, 0, eye_z}, {0, 0, 0}, {0, 1, 0}, 2, 2, 0.1f, 5);
+    DrawItem it = unlit(&q);
+    it.shading = Shading::Lambert;
+    const PixelRGBA want = r.render({it}, cam, glm::vec4(0), lighting).pixel(1, 1);
+    it.shading = Shading::LambertPerVertex;
+    const PixelRGBA got = r.render({it}, cam, glm::vec4(0), lighting).pixel(1, 1);
+    EXPECT_NEAR(got.r, want.r, 1e-5f) << "eye z " << eye_z;
+    EXPECT_NEAR(got.g, want.g, 1e-5f) << "eye z " << eye_z;
+    EXPECT_NEAR(got.b, want.b, 1e-5f) << "eye z " << eye_z;
+    EXPECT_GT(want.r, 0.05f);
+  }
+  // Seen from behind, the back side is lit by the fill alone (two-sided).
+  const Camera back = Camera::orthographic({0, 0, -2}, {0, 0, 0}, {0, 1, 0}, 2, 2, 0.1f, 5);
+  DrawItem it = unlit(&q);
+  it.shading = Shading::LambertPerVertex;
+  EXPECT_NEAR(r.render({it}, back, glm::vec4(0), lighting).pixel(1, 1).r, 0.2f * std::cos(0.5f) + 0.15f, 1e-4f);
+}
+
+// A lit sphere of n_lat x n_lon quads, with its smooth normals.
+Mesh sphere(int n_lat, int n_lon) {
+  Mesh m;
+  for (int i = 0; i <= n_lat; ++i)
+    for (int j = 0; j <= n_lon; ++j) {
+      const float th = 3.14159265f * static_cast<float>(i) / static_cast<float>(n_lat);
+      const float ph = 6.2831853f * static_cast<float>(j) / static_cast<float>(n_lon);
+      const glm::vec3 n(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+      m.positions.push_back(0.9f * n);
+      m.normals.push_back(n);
+    }
+  for (int i = 0; i < n_lat; ++i)
+    for (int j = 0; j < n_lon; ++j) {
+      const auto a = static_cast<uint32_t>(i * (n_lon + 1) + j), b = a + 1, c = a + static_cast<uint32_t>(n_lon + 1), d = c + 1;
+      m.indices.insert(m.indices.end(), {a, c, b, b, c, d});
+    }
+  return m;
+}
+
+TEST(Renderer, PerVertexLightingStaysWithinABoundOfPerPixelWhereTrianglesAreAFewPixels) {
+  // 160 px across: the fine sphere's triangles are 2-4 px, as the live head's at 1080p.
+  Renderer r(160, 160);
+  const Camera cam = Camera::orthographic({0, 0, 2}, {0, 0, 0}, {0, 1, 0}, 2, 2, 0.1f, 5);
+  auto max_and_mean = [&](const Mesh& m) {
+    DrawItem it = unlit(&m);
+    it.depth_test = true;
+    it.cull_back_faces = true;
+    it.shading = Shading::Lambert;
+    const ImageRGBA a = r.render({it}, cam);
+    it.shading = Shading::LambertPerVertex;
+    const ImageRGBA b = r.render({it}, cam);
+    float worst = 0, sum = 0;
+    int n = 0;
+    for (int y = 0; y < 160; ++y)
+      for (int x = 0; x < 160; ++x) {
+        if (a.pixel(x, y).a < 1.0f) continue;
+        const float d = std::abs(a.pixel(x, y).g - b.pixel(x, y).g);
+        worst = std::max(worst, d);
+        sum += d;
+        ++n;
+      }
+    EXPECT_GT(n, 10000);
+    return std::pair<float, float>(worst, sum / static_cast<float>(n));
+  };
+  const auto [fine_max, fine_mean] = max_and_mean(sphere(96, 192));
+  EXPECT_LT(fine_max, 0.03f) << "of an albedo of 1, studio lights";
+  EXPECT_LT(fine_mean, 0.003f);
+  // The bound is tight enough to see Gouraud's facets where triangles are large.
+  const auto [coarse_max, coarse_mean] = max_and_mean(sphere(8, 16));
+  EXPECT_GT(coarse_max, 3 * fine_max);
+  EXPECT_GT(coarse_mean, 3 * fine_mean);
 }
 
 TEST(Renderer, StudioDefaultsShowAFrontalSurfaceNearItsAlbedo) {

@@ -45,6 +45,7 @@ struct OutlineMask {
                                     ///< pixels[row_start[y] .. row_start[y + 1])
   int cells_w = 0, cells_h = 0;  ///< kOutlineCell_px cells; 1 where one holds an outline pixel
   std::vector<uint8_t> cells;
+  cv::Mat cells_sum;             ///< cv::integral of the cells (CV_32S, one larger each way)
 
   [[nodiscard]] bool is_drawn(int x, int y) const {
     return x >= 0 && y >= 0 && x < w && y < h && drawn.ptr<uint8_t>(y)[x] != 0;

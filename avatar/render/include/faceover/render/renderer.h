@@ -79,7 +79,7 @@ inline PixelRGBA to_pixel(glm::vec4 v) { return {v.r, v.g, v.b, v.a}; }
 /// A triangle mesh. Optional attributes are either empty or one per position.
 struct Mesh {
   std::vector<glm::vec3> positions;
-  std::vector<glm::vec3> normals;   ///< needed for Shading::Lambert
+  std::vector<glm::vec3> normals;   ///< needed for Shading::Lambert and LambertPerVertex
   std::vector<glm::vec2> uvs;       ///< needed when a texture is bound
   std::vector<glm::vec4> colours;   ///< premultiplied RGBA multiplier; empty = opaque white
   std::vector<uint32_t> indices;    ///< three per triangle
@@ -91,7 +91,14 @@ struct Mesh {
 
 enum class Shading : uint32_t {
   Unlit = 1,    ///< colour = vertex colour x texture
-  Lambert = 2,  ///< also x the Lighting (key, fill, ambient), two-sided
+  Lambert = 2,  ///< also x the Lighting (key, fill, ambient), two-sided, per pixel
+  /// The same Lighting evaluated at the vertices and interpolated (Gouraud), two-sided
+  /// (one-sided where the item culls back faces: they are never drawn). For meshes whose
+  /// triangles cover a few pixels, where it differs from Lambert by a small fraction of
+  /// the albedo (a highlight smaller than a triangle is flattened); on llvmpipe it
+  /// takes about a fifth off the draw. What the live avatar layer uses. Items posed on
+  /// the GPU (`deformed`) are lit per pixel, as Lambert.
+  LambertPerVertex = 3,
 };
 
 enum class Blend : uint32_t {
