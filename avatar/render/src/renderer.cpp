@@ -86,13 +86,18 @@ void Lighting::validate() const {
 
 namespace {
 
-const char* kVertexShader = R"(#version 300 es
+// The surface's attributes and transforms, the start of both surface vertex shaders
+// (after the #version line and any #define).
+const char* kSurfaceInputs = R"(
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec3 a_nrm;
 layout(location = 2) in vec2 a_uv;
 layout(location = 3) in vec4 a_col;
 uniform mat4 u_mvp;
 uniform mat3 u_normal_matrix;
+)";
+
+const char* kVertexShader = R"(
 out vec3 v_nrm;
 out vec2 v_uv;
 out vec4 v_col;
@@ -141,12 +146,6 @@ namespace {
 // every block a triangle touches, about a fifth of the colour pass (docs/performance.md).
 // TWO_SIDED (items drawn without culling) also passes the back side's lighting.
 const char* kPerVertexVertexShader = R"(
-layout(location = 0) in vec3 a_pos;
-layout(location = 1) in vec3 a_nrm;
-layout(location = 2) in vec2 a_uv;
-layout(location = 3) in vec4 a_col;
-uniform mat4 u_mvp;
-uniform mat3 u_normal_matrix;
 uniform vec3 u_key_dir;
 uniform vec3 u_key_colour;
 uniform vec3 u_fill_dir;
@@ -332,10 +331,11 @@ struct Renderer::Impl {
     }
     check_gl("creating the render targets");
 
-    per_pixel.link(kVertexShader, kFragmentShader);
+    per_pixel.link((std::string("#version 300 es") + kSurfaceInputs + kVertexShader).c_str(), kFragmentShader);
     for (int two_sided = 0; two_sided < 2; ++two_sided) {
       const std::string head = std::string("#version 300 es\n") + (two_sided ? "#define TWO_SIDED\n" : "");
-      per_vertex[two_sided].link((head + kPerVertexVertexShader).c_str(), (head + kPerVertexFragmentShader).c_str());
+      per_vertex[two_sided].link((head + kSurfaceInputs + kPerVertexVertexShader).c_str(),
+                                 (head + kPerVertexFragmentShader).c_str());
     }
     glGenVertexArrays(1, &vao);
     glGenBuffers(4, vbo);
