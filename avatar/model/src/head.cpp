@@ -3,7 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <unordered_map>
+
+#include <opencv2/core.hpp>
 
 #include "faceover/support/error.h"
 
@@ -122,32 +125,61 @@ std::vector<std::vector<uint32_t>> texture_seam_groups(const render::Mesh& mesh)
   return groups;
 }
 
-void compute_normals(render::Mesh& mesh, const std::vector<std::vector<uint32_t>>& seam_groups) {
-  const size_t n = mesh.positions.size();
-  std::vector<glm::vec3> acc(n, glm::vec3(0.0f));
-  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-    const uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
-    const glm::vec3 fn = glm::cross(mesh.positions[b] - mesh.positions[a], mesh.positions[c] - mesh.positions[a]);
-    acc[a] += fn;
-    acc[b] += fn;
-    acc[c] += fn;
+VertexNormals::VertexNormals(const render::Mesh& mesh, bool weld) {
+  if (weld) seam_groups_ = texture_seam_groups(mesh);
+  const size_t n = mesh.positions.size(), corners = mesh.indices.size() / 3 * 3;
+  corner_offsets_.assign(n + 1, 0);
+  for (size_t i = 0; i < corners; ++i) {
+    if (mesh.indices[i] >= n) throw Error("normals: index " + std::to_string(i) + " names vertex " +
+                                          std::to_string(mesh.indices[i]) + " of " + std::to_string(n));
+    ++corner_offsets_[mesh.indices[i] + 1];
   }
-  // Vertices duplicated for a uv seam share a normal so the seam does not show in shading.
-  for (const auto& members : seam_groups) {
-    glm::vec3 sum(0.0f);
-    for (uint32_t i : members) sum += acc[i];
-    for (uint32_t i : members) acc[i] = sum;
-  }
-  mesh.normals.resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    const float l = glm::length(acc[i]);
-    mesh.normals[i] = l > 0 ? acc[i] / l : glm::vec3(0, 0, 1);
-  }
+  for (size_t v = 0; v < n; ++v) corner_offsets_[v + 1] += corner_offsets_[v];
+  // A triangle appears twice in a vertex's list where it names the vertex twice, as
+  // it adds its normal twice there.
+  corner_triangles_.resize(corners);
+  std::vector<uint32_t> fill(corner_offsets_.begin(), corner_offsets_.end() - 1);
+  for (size_t i = 0; i < corners; ++i) corner_triangles_[fill[mesh.indices[i]]++] = static_cast<uint32_t>(i / 3);
 }
 
-void compute_normals(render::Mesh& mesh, bool weld) {
-  compute_normals(mesh, weld ? texture_seam_groups(mesh) : std::vector<std::vector<uint32_t>>{});
+void VertexNormals::compute(render::Mesh& mesh) {
+  const auto& p = mesh.positions;
+  const auto& idx = mesh.indices;
+  if (p.size() + 1 != corner_offsets_.size() || idx.size() / 3 * 3 != corner_triangles_.size())
+    throw Error("normals: the mesh has " + std::to_string(p.size()) + " vertices and " + std::to_string(idx.size() / 3) +
+                " triangles, not those these normals were built for");
+  const int n_tri = static_cast<int>(idx.size() / 3), n_vtx = static_cast<int>(p.size());
+  face_normals_.resize(static_cast<size_t>(n_tri));
+  sums_.resize(p.size());
+  cv::parallel_for_(cv::Range(0, n_tri), [&](const cv::Range& r) {
+    for (int t = r.start; t < r.end; ++t) {
+      const uint32_t a = idx[3 * t], b = idx[3 * t + 1], c = idx[3 * t + 2];
+      face_normals_[t] = glm::cross(p[b] - p[a], p[c] - p[a]);  // area-weighted
+    }
+  });
+  cv::parallel_for_(cv::Range(0, n_vtx), [&](const cv::Range& r) {
+    for (int v = r.start; v < r.end; ++v) {
+      glm::vec3 sum(0.0f);
+      for (uint32_t k = corner_offsets_[v]; k < corner_offsets_[v + 1]; ++k) sum += face_normals_[corner_triangles_[k]];
+      sums_[v] = sum;
+    }
+  });
+  // Vertices duplicated for a uv seam share a normal so the seam does not show in shading.
+  for (const auto& members : seam_groups_) {
+    glm::vec3 sum(0.0f);
+    for (uint32_t i : members) sum += sums_[i];
+    for (uint32_t i : members) sums_[i] = sum;
+  }
+  mesh.normals.resize(p.size());
+  cv::parallel_for_(cv::Range(0, n_vtx), [&](const cv::Range& r) {
+    for (int v = r.start; v < r.end; ++v) {
+      const float l = glm::length(sums_[v]);
+      mesh.normals[v] = l > 0 ? sums_[v] / l : glm::vec3(0, 0, 1);
+    }
+  });
 }
+
+void compute_normals(render::Mesh& mesh, bool weld) { VertexNormals(mesh, weld).compute(mesh); }
 
 float cylinder_angle_rad(glm::vec3 p) { return std::atan2(p.x, p.z); }
 

@@ -117,51 +117,9 @@ Deformer::Deformer(const model::Head& neutral, PuppetryWeights weights)
   }
   cavity_mid_y_ = 0.5f * (lo + hi);
   cavity_half_height_ = 0.5f * (hi - lo);
-  weld_groups_ = model::texture_seam_groups(skin);
-  // Each skin vertex's triangles, in index order (a triangle twice where it names the
-  // vertex twice, as compute_normals adds it twice).
-  skin_corner_offsets_.assign(skin.positions.size() + 1, 0);
-  for (uint32_t v : skin.indices) ++skin_corner_offsets_[v + 1];
-  for (size_t v = 0; v < skin.positions.size(); ++v) skin_corner_offsets_[v + 1] += skin_corner_offsets_[v];
-  skin_corner_triangles_.resize(skin.indices.size());
-  std::vector<uint32_t> fill(skin_corner_offsets_.begin(), skin_corner_offsets_.end() - 1);
-  for (size_t i = 0; i < skin.indices.size(); ++i) skin_corner_triangles_[fill[skin.indices[i]]++] = static_cast<uint32_t>(i / 3);
+  skin_normals_ = model::VertexNormals(skin, true);
+  cavity_normals_ = model::VertexNormals(neutral.part(Part::MouthCavity).mesh, false);
   build_lids();
-}
-
-void Deformer::skin_normals() {
-  auto& skin = posed_.part(Part::Skin).mesh;
-  const auto& p = skin.positions;
-  const auto& idx = skin.indices;
-  const int n_tri = static_cast<int>(idx.size() / 3), n_vtx = static_cast<int>(p.size());
-  face_normals_.resize(static_cast<size_t>(n_tri));
-  normal_sums_.resize(p.size());
-  // The same arithmetic as model::compute_normals, element by element.
-  cv::parallel_for_(cv::Range(0, n_tri), [&](const cv::Range& r) {
-    for (int t = r.start; t < r.end; ++t) {
-      const uint32_t a = idx[3 * t], b = idx[3 * t + 1], c = idx[3 * t + 2];
-      face_normals_[t] = glm::cross(p[b] - p[a], p[c] - p[a]);
-    }
-  });
-  cv::parallel_for_(cv::Range(0, n_vtx), [&](const cv::Range& r) {
-    for (int v = r.start; v < r.end; ++v) {
-      glm::vec3 sum(0.0f);
-      for (uint32_t k = skin_corner_offsets_[v]; k < skin_corner_offsets_[v + 1]; ++k) sum += face_normals_[skin_corner_triangles_[k]];
-      normal_sums_[v] = sum;
-    }
-  });
-  for (const auto& members : weld_groups_) {
-    glm::vec3 sum(0.0f);
-    for (uint32_t i : members) sum += normal_sums_[i];
-    for (uint32_t i : members) normal_sums_[i] = sum;
-  }
-  skin.normals.resize(p.size());
-  cv::parallel_for_(cv::Range(0, n_vtx), [&](const cv::Range& r) {
-    for (int v = r.start; v < r.end; ++v) {
-      const float l = glm::length(normal_sums_[v]);
-      skin.normals[v] = l > 0 ? normal_sums_[v] / l : glm::vec3(0, 0, 1);
-    }
-  });
 }
 
 float Deformer::jaw_follow_at(glm::vec3 p, model::SkinRegion region) const {
@@ -399,7 +357,7 @@ const model::Head& Deformer::deform(const FacePose& pose) {
     for (size_t v = 0; v < m0.positions.size(); ++v) {
       m.positions[v] = glm::mix(m0.positions[v], jaw(m0.positions[v]), cavity_floor(m0.positions[v]));
     }
-    model::compute_normals(m, false);
+    cavity_normals_.compute(m);
   }
   // 5. Eyeballs turn about their centres (yaw about +y, then pitch about +x).
   for (int eye = 0; eye < 2; ++eye) {
@@ -438,7 +396,7 @@ const model::Head& Deformer::deform(const FacePose& pose) {
     }
   }
   // 7. Skin normals; FDP positions follow their vertices.
-  skin_normals();
+  skin_normals_.compute(skin);
   posed_.refresh_fdp_positions();
   if (auto it = posed_.fdps.find("11.5"); it != posed_.fdps.end())
     it->second.position = spine_pivot_ + glm::mat3_cast(head) * (neutral_.fdps.at("11.5").position - spine_pivot_);

@@ -1,7 +1,10 @@
 // Head helpers: part names, normals, validation.
 #include "faceover/model/head.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 
 #include "faceover/support/error.h"
 #include "test_heads.h"
@@ -39,6 +42,48 @@ TEST(Head, SeamDuplicatesShareNormalsButLipDuplicatesDoNot) {
   m.uvs = {{0, 0}, {0, 1}, {0.5f, 0}, {0, 0}, {0, 1}, {0.5f, 0}};  // same uvs: kept apart
   compute_normals(m);
   EXPECT_GT(glm::distance(m.normals[0], m.normals[3]), 0.1f);
+}
+
+// The per-tick normals: the same as one thread summing triangle by triangle (the
+// definition, written out here), bit for bit, on any number of threads; a mesh of
+// another shape is refused rather than read out of bounds.
+TEST(Head, VertexNormalsEqualTheSerialSumOnAnyThreadCountAndRefuseAnotherMesh) {
+  render::Mesh skin = testing::generic_head().part(Part::Skin).mesh;
+  for (size_t v = 0; v < skin.positions.size(); ++v)  // not the neutral's normals
+    skin.positions[v] += 0.01f * glm::vec3(std::sin(0.7f * v), std::cos(1.3f * v), std::sin(2.1f * v));
+  std::vector<glm::vec3> acc(skin.positions.size(), glm::vec3(0.0f));
+  for (size_t t = 0; t + 2 < skin.indices.size(); t += 3) {
+    const uint32_t a = skin.indices[t], b = skin.indices[t + 1], c = skin.indices[t + 2];
+    const glm::vec3 fn = glm::cross(skin.positions[b] - skin.positions[a], skin.positions[c] - skin.positions[a]);
+    acc[a] += fn, acc[b] += fn, acc[c] += fn;
+  }
+  for (const auto& members : texture_seam_groups(skin)) {
+    glm::vec3 sum(0.0f);
+    for (uint32_t i : members) sum += acc[i];
+    for (uint32_t i : members) acc[i] = sum;
+  }
+  VertexNormals normals(skin, true);
+  const int threads = cv::getNumThreads();
+  for (int n : {1, 2, 4}) {
+    cv::setNumThreads(n);
+    render::Mesh m = skin;
+    m.normals.clear();
+    normals.compute(m);
+    ASSERT_EQ(m.normals.size(), acc.size());
+    size_t differ = 0;
+    for (size_t v = 0; v < acc.size(); ++v) {
+      const float l = glm::length(acc[v]);
+      differ += m.normals[v] != (l > 0 ? acc[v] / l : glm::vec3(0, 0, 1));
+    }
+    EXPECT_EQ(differ, 0u) << n << " threads";
+  }
+  cv::setNumThreads(threads);
+  render::Mesh fewer = skin;
+  fewer.positions.pop_back();
+  EXPECT_THROW(normals.compute(fewer), Error);
+  render::Mesh wrong = skin;
+  wrong.indices[4] = static_cast<uint32_t>(wrong.positions.size());
+  EXPECT_THROW(VertexNormals(wrong, true), Error);
 }
 
 TEST(Head, ValidateNamesTheFdpThatPointsNowhere) {

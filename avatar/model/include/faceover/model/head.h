@@ -118,8 +118,27 @@ void compute_normals(render::Mesh& mesh, bool weld = true);
 /// share a normal). Vertices at one position with one uv (the lips' copies of the
 /// open mouth line) are not a seam.
 std::vector<std::vector<uint32_t>> texture_seam_groups(const render::Mesh& mesh);
-/// compute_normals with the seam groups computed once (per-tick use).
-void compute_normals(render::Mesh& mesh, const std::vector<std::vector<uint32_t>>& seam_groups);
+/// compute_normals for a mesh whose positions change while its triangles and uvs stay
+/// (puppet::Deformer, every tick): the seam groups and each vertex's triangles are read
+/// once at construction, and compute() spreads the work over cv::parallel_for_. Each
+/// vertex sums its triangles' face normals in index order, as one thread would, so the
+/// result is the same bit for bit on any number of threads (lockstep layers depend on
+/// it). compute() uses scratch of its own: one call at a time per instance.
+class VertexNormals {
+ public:
+  VertexNormals() = default;
+  /// Throws faceover::Error if an index names no vertex.
+  explicit VertexNormals(const render::Mesh& mesh, bool weld = true);
+  /// `mesh` must have the vertex count and triangles this was built from (checked: an
+  /// Error otherwise); only its positions are read, its normals written.
+  void compute(render::Mesh& mesh);
+
+ private:
+  std::vector<std::vector<uint32_t>> seam_groups_;
+  std::vector<uint32_t> corner_offsets_;    // per vertex + 1, into corner_triangles_
+  std::vector<uint32_t> corner_triangles_;  // each vertex's triangles, in index order
+  std::vector<glm::vec3> face_normals_, sums_;  // compute()'s scratch
+};
 
 /// Options of the generator (the defaults make the embedded default avatar).
 struct GenericHeadOptions {

@@ -149,14 +149,9 @@ class Deformer {
   EyeLids lids_[2];
   std::vector<float> lid_rim_dy_;  // scratch of deform()
   std::vector<glm::vec3> control_d_;  // scratch of deform()
-  std::vector<std::vector<uint32_t>> weld_groups_;  // skin vertices sharing a normal
-  // The skin's normals each tick (model::compute_normals' result, bit for bit), spread
-  // over cv::parallel_for_: each skin triangle's face normal, then each vertex's sum
-  // over its triangles in index order (skin_corner_offsets_ / skin_corner_triangles_,
-  // built once), so no sum's order depends on the threads.
-  void skin_normals();
-  std::vector<uint32_t> skin_corner_offsets_, skin_corner_triangles_;
-  std::vector<glm::vec3> face_normals_, normal_sums_;  // scratch of skin_normals()
+  // The skin's (welded at texture seams) and the mouth cavity's normals, re-shaded each
+  // tick on both cores (model::VertexNormals).
+  model::VertexNormals skin_normals_, cavity_normals_;
   glm::vec3 eye_centre_[2]{};
   float eye_radius_[2]{};
   glm::vec3 spine_pivot_{0.0f}, jaw_hinge_{0.0f}, chin_{0.0f};
