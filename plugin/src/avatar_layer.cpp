@@ -67,6 +67,21 @@ puppet::WeightMethod weight_method(const std::string& name) {
   return *m;
 }
 
+// The live vertices' attributes out of their dense mesh (positions and normals each
+// tick, uvs once).
+void gather(const render::Mesh& dense, const std::vector<uint32_t>& dense_vertex, render::Mesh& live) {
+  const size_t n = dense_vertex.size();
+  live.positions.resize(n);
+  live.normals.resize(dense.normals.empty() ? 0 : n);
+  live.uvs.resize(dense.uvs.empty() ? 0 : n);
+  for (size_t i = 0; i < n; ++i) {
+    const uint32_t v = dense_vertex[i];
+    live.positions[i] = dense.positions[v];
+    if (!live.normals.empty()) live.normals[i] = dense.normals[v];
+    if (!live.uvs.empty()) live.uvs[i] = dense.uvs[v];
+  }
+}
+
 std::shared_ptr<AvatarAsset> make_asset(std::string name, model::Head head, puppet::PuppetryWeights weights,
                                         const std::string& texture_space, const std::string& ocio_config,
                                         const std::string& working_space) {
@@ -82,11 +97,22 @@ std::shared_ptr<AvatarAsset> make_asset(std::string name, model::Head head, pupp
   }
   asset->geometry = measure_head(asset->head);
   for (const model::HeadPart& part : asset->head.parts) {
-    render::SimplifyResult live = render::simplify(part.mesh, kLiveTriangleFraction, kLiveMaxError_m, asset->name);
-    asset->live_error_m = std::max(asset->live_error_m, live.error);
-    asset->live_indices.push_back(std::move(live.indices));
+    render::SimplifyResult simple = render::simplify(part.mesh, kLiveTriangleFraction, kLiveMaxError_m, asset->name);
+    asset->live_error_m = std::max(asset->live_error_m, simple.error);
+    AvatarAsset::LivePart live;
+    std::vector<uint32_t> live_index(part.mesh.positions.size(), UINT32_MAX);
+    live.mesh.indices.reserve(simple.indices.size());
+    for (uint32_t v : simple.indices) {
+      if (live_index[v] == UINT32_MAX) {
+        live_index[v] = static_cast<uint32_t>(live.dense_vertex.size());
+        live.dense_vertex.push_back(v);
+      }
+      live.mesh.indices.push_back(live_index[v]);
+    }
+    gather(part.mesh, live.dense_vertex, live.mesh);
     asset->triangles += part.mesh.indices.size() / 3;
-    asset->live_triangles += asset->live_indices.back().size() / 3;
+    asset->live_triangles += live.mesh.indices.size() / 3;
+    asset->live.push_back(std::move(live));
   }
   return asset;
 }
@@ -114,6 +140,7 @@ struct AvatarLayer::State {
   std::unique_ptr<puppet::Deformer> deformer;  // poses the asset's head in place each tick
   std::unique_ptr<render::Renderer> renderer;
   std::unique_ptr<model::AvatarView> view;
+  std::vector<render::Mesh> live;  // the asset's live meshes, posed each tick
   cv::Size target;
   int supersample = 0;
   render::Antialiasing method = render::Antialiasing::Silhouette;
@@ -123,6 +150,8 @@ struct AvatarLayer::State {
     view.reset();
     asset = next ? std::move(next) : load_avatar("", ocio_config, working_space, "");
     deformer = std::make_unique<puppet::Deformer>(asset->head, asset->weights);
+    live.clear();
+    for (const AvatarAsset::LivePart& part : asset->live) live.push_back(part.mesh);
   }
 
   // GL objects die on the thread whose context owns them.
@@ -181,7 +210,12 @@ struct AvatarLayer::State {
     tile.times.deform_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
     // Only the rectangle the head covers this tick (inside the frame) is drawn, cleared
     // and read back: the box must hold any pose, the head fills a third of it.
-    const cv::Rect covered = covered_rect(posed, framing, model, this->frame, 2);
+    std::vector<const render::Mesh*> meshes;
+    for (size_t k = 0; k < live.size(); ++k) {
+      gather(posed.parts[k].mesh, asset->live[k].dense_vertex, live[k]);
+      meshes.push_back(&live[k]);
+    }
+    const cv::Rect covered = covered_rect(meshes, framing, model, this->frame, 2);
     tile.times.render_us = 0;
     if (covered.empty()) return;
     renderer->set_viewport(covered.width, covered.height);
@@ -197,7 +231,7 @@ struct AvatarLayer::State {
     for (size_t k = 0; k < items.size(); ++k) {
       items[k].cull_back_faces = settings.cull_back_faces;
       items[k].blend = render::Blend::Opaque;  // skin, eyes and teeth are opaque
-      if (k < asset->live_indices.size()) items[k].indices = &asset->live_indices[k];
+      if (k < live.size()) items[k].mesh = &live[k];
     }
     tile.context_draws_before = draws;
     tile.image = renderer->render_pixels(items, camera, glm::vec4(0.0f), light);

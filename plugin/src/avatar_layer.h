@@ -34,11 +34,21 @@ struct AvatarAsset {
   model::Head head;          ///< rest pose; texture in the working space
   puppet::PuppetryWeights weights;  ///< how the skin follows the FDPs (paper §3.2.5)
   HeadGeometry geometry;
-  /// Per part of `head`, the triangles the live layer draws: the dense mesh simplified
-  /// onto its own vertices (render::simplify), deformed and shaded from the dense mesh.
-  std::vector<std::vector<uint32_t>> live_indices;
+  /// Per part of `head`, what the live layer draws: the dense mesh simplified onto its
+  /// own vertices (render::simplify), deformed and shaded from the dense mesh. `mesh`
+  /// holds only the vertices the simplified triangles use (in first-use order, with
+  /// their uvs and rest positions and normals) and those triangles indexed onto them;
+  /// `dense_vertex[i]` is live vertex i's index in the part's dense mesh. Each tick the
+  /// posed positions and normals of those vertices are gathered into a copy, so the
+  /// upload, the covered rectangle and the coverage read the ~5,600 vertices drawn, not
+  /// the dense 36,000 (generic head).
+  struct LivePart {
+    render::Mesh mesh;
+    std::vector<uint32_t> dense_vertex;
+  };
+  std::vector<LivePart> live;
   size_t triangles = 0, live_triangles = 0;  ///< dense and drawn, all parts
-  float live_error_m = 0;  ///< how far live_indices' surface may lie from the dense one
+  float live_error_m = 0;  ///< how far the live surface may lie from the dense one
 };
 
 /// Loads the avatar package in `dir` ("" = the embedded generic head) with its texture

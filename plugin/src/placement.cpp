@@ -71,12 +71,18 @@ Framing frame_head(const HeadGeometry& g, const Placement& pl, const FrameFormat
   return f;
 }
 
-cv::Rect covered_rect(const model::Head& head, const Framing& f, const glm::mat4& model, const FrameFormat& frame,
-                      int margin_px) {
+std::vector<const render::Mesh*> part_meshes(const model::Head& head) {
+  std::vector<const render::Mesh*> meshes;
+  for (const model::HeadPart& part : head.parts) meshes.push_back(&part.mesh);
+  return meshes;
+}
+
+cv::Rect covered_rect(const std::vector<const render::Mesh*>& meshes, const Framing& f, const glm::mat4& model,
+                      const FrameFormat& frame, int margin_px) {
   const glm::mat4 mvp = f.camera.projection * f.camera.view * model;
   float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
-  for (const auto& part : head.parts)
-    for (const glm::vec3& p : part.mesh.positions) {
+  for (const render::Mesh* mesh : meshes)
+    for (const glm::vec3& p : mesh->positions) {
       const glm::vec4 c = mvp * glm::vec4(p, 1.0f);
       if (c.w <= 0) continue;
       const float nx = c.x / c.w, ny = c.y / c.w;

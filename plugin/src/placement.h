@@ -60,10 +60,13 @@ struct Framing {
 Framing frame_head(const HeadGeometry& geometry, const Placement& placement, const FrameFormat& frame);
 
 /// The part of the box the head covers this tick, in frame pixels: every vertex of
-/// `head` projected through `framing` and `model`, widened by `margin_px` (the
-/// antialiased edge), clipped to the box and to the frame. Empty when nothing shows.
-cv::Rect covered_rect(const model::Head& head, const Framing& framing, const glm::mat4& model,
+/// `meshes` (the parts drawn) projected through `framing` and `model`, widened by
+/// `margin_px` (the antialiased edge), clipped to the box and to the frame. Empty when
+/// nothing shows.
+cv::Rect covered_rect(const std::vector<const render::Mesh*>& meshes, const Framing& framing, const glm::mat4& model,
                       const FrameFormat& frame, int margin_px = 2);
+/// The meshes of every part of `head`, for covered_rect.
+std::vector<const render::Mesh*> part_meshes(const model::Head& head);
 
 /// The same view rendered into `sub` (a rectangle inside framing.box) alone: the
 /// projection is narrowed so `sub` fills the target, pixel for pixel as before.

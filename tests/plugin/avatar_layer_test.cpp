@@ -135,7 +135,7 @@ TEST(AvatarLayer, AnAvatarWhoseWarmUpDrawFailsIsReportedAndTheOneOnAirStays) {
   // longer than whole triangles, which the renderer refuses in the warm-up's draw.
   auto broken = std::make_shared<AvatarAsset>(*load_avatar("", kConfig, "", ""));
   broken->name = "broken-test-avatar";
-  broken->live_indices[0].push_back(0);
+  broken->live[0].mesh.indices.push_back(0);
   layer.set_asset(broken);
   const AvatarTile t1 = layer.render(frame, s, {});
   const std::string error = layer.take_warm_up_error();

@@ -141,7 +141,7 @@ TEST(Placement, TheCoveredRectHoldsEveryVertexAndTheCropRendersItPixelForPixel) 
   pl.x = 0.98;  // half out of the frame on the right
   const Framing f = frame_head(g, pl, frame);
   const glm::mat4 m = head_rotation(g, 0, 20000, 0, 0, 0, 0);
-  const cv::Rect r = covered_rect(head, f, m, frame, 2);
+  const cv::Rect r = covered_rect(part_meshes(head), f, m, frame, 2);
   ASSERT_FALSE(r.empty());
   EXPECT_LE(r.x + r.width, 1280) << "clipped to the frame";
   EXPECT_LT(r.area(), f.box.area() * 0.8) << "tighter than the box";
@@ -157,5 +157,5 @@ TEST(Placement, TheCoveredRectHoldsEveryVertexAndTheCropRendersItPixelForPixel) 
     }
   }
   pl.x = 3.0;  // entirely off screen
-  EXPECT_TRUE(covered_rect(head, frame_head(g, pl, frame), m, frame).empty());
+  EXPECT_TRUE(covered_rect(part_meshes(head), frame_head(g, pl, frame), m, frame).empty());
 }

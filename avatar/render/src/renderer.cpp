@@ -399,18 +399,26 @@ std::string Renderer::gl_renderer() const {
 }
 
 namespace {
-void upload(GLuint tex, const ImageRGBA& image) {
+// A Half target samples a half texture: the albedo keeps 11 significant bits, more than
+// the half target it is written into, and llvmpipe's sampler reads half the bytes (at
+// the live head's ~1.1-1.7 texels per pixel the float texture's 16 MB is what the colour
+// pass waits on; docs/performance.md).
+void upload(GLuint tex, const ImageRGBA& image, Precision precision) {
   if (image.empty() || image.pixels.size() != static_cast<size_t>(image.width_px) * image.height_px * 4)
     throw Error("render: texture image is empty or its pixel count does not match its size");
   // Rows top first in Image; GL wants the bottom row first so uv (0,0) is bottom-left.
-  std::vector<float> flipped(image.pixels.size());
-  const size_t row = static_cast<size_t>(image.width_px) * 4;
-  for (int y = 0; y < image.height_px; ++y)
-    std::memcpy(&flipped[static_cast<size_t>(image.height_px - 1 - y) * row], &image.pixels[static_cast<size_t>(y) * row],
-                row * sizeof(float));
+  const cv::Mat rows(image.height_px, image.width_px, CV_32FC4, const_cast<float*>(image.pixels.data()));
+  cv::Mat flipped;
+  cv::flip(rows, flipped, 0);
   glBindTexture(GL_TEXTURE_2D, tex);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, image.width_px, image.height_px, 0, GL_RGBA, GL_FLOAT, flipped.data());
+  if (precision == Precision::Half) {
+    cv::Mat half;
+    flipped.convertTo(half, CV_16F);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA16F, image.width_px, image.height_px, 0, GL_RGBA, GL_HALF_FLOAT, half.data);
+  } else {
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, image.width_px, image.height_px, 0, GL_RGBA, GL_FLOAT, flipped.data);
+  }
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -422,7 +430,7 @@ uint32_t Renderer::add_texture(const ImageRGBA& image) {
   impl_->context.make_current();
   GLuint tex = 0;
   glGenTextures(1, &tex);
-  upload(tex, image);
+  upload(tex, image, impl_->options.precision);
   const uint32_t id = impl_->next_texture++;
   impl_->textures[id] = tex;
   return id;
@@ -432,7 +440,7 @@ void Renderer::update_texture(uint32_t id, const ImageRGBA& image) {
   impl_->context.make_current();
   auto it = impl_->textures.find(id);
   if (it == impl_->textures.end()) throw Error("render: unknown texture id " + std::to_string(id));
-  upload(it->second, image);
+  upload(it->second, image, impl_->options.precision);
 }
 
 void Renderer::remove_texture(uint32_t id) {

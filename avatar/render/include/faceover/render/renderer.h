@@ -160,7 +160,7 @@ enum class Antialiasing : uint32_t {
 
 enum class Precision : uint32_t {
   Float32 = 1,  ///< RGBA32F target, float readback (texture bakes accumulate in it)
-  Half = 2,     ///< RGBA16F target, half readback (the live layer)
+  Half = 2,     ///< RGBA16F target, half readback, half textures (the live layer)
 };
 
 /// How a Renderer's target is made.
@@ -248,7 +248,9 @@ class Renderer {
   /// The GL_RENDERER string (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)").
   [[nodiscard]] std::string gl_renderer() const;
 
-  /// Uploads an RGBA float image as a linearly filtered, edge-clamped texture.
+  /// Uploads an RGBA float image as a linearly filtered, edge-clamped texture, stored at
+  /// the target's precision (RGBA32F, or RGBA16F for Precision::Half: values past the
+  /// half range, 65504, become infinite).
   uint32_t add_texture(const ImageRGBA& image);
   /// Replaces the pixels of texture `id` (any size).
   void update_texture(uint32_t id, const ImageRGBA& image);
