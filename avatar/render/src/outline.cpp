@@ -138,7 +138,7 @@ std::vector<glm::vec2> sample_positions(int n) {
   return out;
 }
 
-size_t count_outline_samples(const NearOutline& near, bool cull_back_faces, const OutlineMask& mask,
+size_t count_outline_samples(const NearOutline& near, bool cull_back_faces, FrontFace front, const OutlineMask& mask,
                              const std::vector<glm::vec2>& samples, std::vector<uint16_t>& bits) {
   CV_Assert(!near.clipped && bits.size() == static_cast<size_t>(mask.w) * mask.h);
   const int w = mask.w, h = mask.h;
@@ -152,16 +152,18 @@ size_t count_outline_samples(const NearOutline& near, bool cull_back_faces, cons
   };
   std::vector<Box> boxes;
   boxes.reserve(near.triangles.size());
+  const float front_sign = front == FrontFace::Clockwise ? -1.0f : 1.0f;
   for (const NearOutline::Triangle& tri : near.triangles) {
     const glm::vec2* v = tri.window_xy;
     const float area = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[1].y - v[0].y) * (v[2].x - v[0].x);
-    if (area == 0.0f || (cull_back_faces && area < 0.0f)) continue;  // counter-clockwise is front
+    if (area == 0.0f || (cull_back_faces && area * front_sign < 0.0f)) continue;  // > 0: counter-clockwise
     const float x0 = std::min({v[0].x, v[1].x, v[2].x}), x1 = std::max({v[0].x, v[1].x, v[2].x});
     const float y0 = std::min({v[0].y, v[1].y, v[2].y}), y1 = std::max({v[0].y, v[1].y, v[2].y});
     boxes.push_back({v, area > 0 ? 1.0f : -1.0f, std::max(0, static_cast<int>(std::floor(x0))),
                      std::max(0, static_cast<int>(std::floor(y0))), std::min(w - 1, static_cast<int>(std::floor(x1))),
                      std::min(h - 1, static_cast<int>(std::floor(y1)))});
   }
+  if (boxes.empty()) return 0;  // a part inside the silhouette: no work to hand out
   // Each stripe of rows is one worker's: a pixel's bits are OR-ed by one thread only.
   cv::parallel_for_(cv::Range(0, kRowStripes), [&](const cv::Range& stripes) {
     for (int s = stripes.start; s < stripes.end; ++s) {

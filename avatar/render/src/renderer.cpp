@@ -256,7 +256,7 @@ struct Renderer::Impl {
   uint32_t next_texture = 1;
   std::vector<uint8_t> readback;  // bottom row first, as GL returns it
   cv::Mat pixels;                 // rows top first: what render_pixels returns
-  cv::Mat pixels_store;           // width x height; `pixels` is its top-left viewport
+  cv::Mat converted;              // the supersampled or converted image, where it is not the readback
   RenderTimes times;
 
   [[nodiscard]] bool msaa() const { return samples > 1 && options.method == Antialiasing::Multisample; }
@@ -487,6 +487,13 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
   Impl& d = *impl_;
   d.context.make_current();
   const auto t0 = Clock::now();
+  // Drawn upside down, so GL's rows (bottom first in memory) are the image's rows top
+  // first and the readback is the image as it is: no flip, no copy. The flip reverses
+  // every triangle's winding on screen, so the front is clockwise (culling,
+  // gl_FrontFacing and the CPU coverage all agree).
+  const glm::mat4 upside_down = glm::scale(glm::mat4(1.0f), glm::vec3(1.0f, -1.0f, 1.0f));
+  const auto mvp_of = [&](const DrawItem& it) { return upside_down * camera.projection * camera.view * it.model; };
+  glFrontFace(GL_CW);
   const int w = d.view_w * d.scale(), h = d.view_h * d.scale();
   glBindFramebuffer(GL_FRAMEBUFFER, d.msaa() ? d.ms_fbo : d.fbo);
   glViewport(0, 0, w, h);
@@ -546,7 +553,7 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
       if (m.uvs.empty()) throw Error("render: draw item " + std::to_string(k) + " is textured but its mesh has no uvs");
       tex = f->second;
     }
-    const glm::mat4 mvp = camera.projection * camera.view * it.model;
+    const glm::mat4 mvp = mvp_of(it);
     const glm::mat3 nmat = glm::transpose(glm::inverse(glm::mat3(it.model)));
     // Posed on the GPU, an item is lit per pixel whatever it asks (face_deform.h).
     const Impl::Surface& surface = it.shading == Shading::LambertPerVertex && !it.deformed
@@ -602,8 +609,7 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
     glReadPixels(0, 0, w, h, GL_RGBA, d.read_type, d.readback.data());
     check_gl("render");
   };
-  // GL's rows are bottom first; flipped while copying out.
-  cv::Mat gl_rows;
+  cv::Mat gl_rows;  // the readback: the image's rows top first (drawn upside down)
   OutlineMask outline;          // Silhouette: the single-sampled colour's outline
   std::vector<float> coverage;  // and its coverage, per outline pixel
   bool coverage_by_gl = false;
@@ -628,11 +634,11 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
       const std::vector<glm::vec2> samples = sample_positions(d.options.antialias);
       for (size_t k = 0; k < items.size() && !coverage_by_gl; ++k) {
         const DrawItem& it = items[k];
-        const glm::mat4 mvp = camera.projection * camera.view * it.model;
-        const NearOutline near = triangles_near_outline(it.mesh->positions, coverage_triangles_of(items, k), mvp, w, h, outline);
+        const NearOutline near = triangles_near_outline(it.mesh->positions, coverage_triangles_of(items, k), mvp_of(it), w, h, outline);
         coverage_by_gl = near.clipped;
         if (!coverage_by_gl)
-          d.times.coverage_triangles += count_outline_samples(near, it.cull_back_faces, outline, samples, d.sample_bits);
+          d.times.coverage_triangles += count_outline_samples(near, it.cull_back_faces, FrontFace::Clockwise, outline,
+                                                              samples, d.sample_bits);
       }
       if (!coverage_by_gl) {
         coverage.resize(outline.pixels.size());
@@ -660,7 +666,7 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
     for (size_t k = 0; k < items.size(); ++k) {
       const DrawItem& it = items[k];
       const std::vector<uint32_t>* given = &coverage_triangles_of(items, k);
-      const glm::mat4 mvp = camera.projection * camera.view * it.model;
+      const glm::mat4 mvp = mvp_of(it);
       if (d.options.coverage_at_outline_only && !it.deformed) {
         for (const NearOutline::Triangle& tri : triangles_near_outline(it.mesh->positions, *given, mvp, w, h, outline).triangles)
           narrowed[k].insert(narrowed[k].end(), given->begin() + tri.first, given->begin() + tri.first + 3);
@@ -718,27 +724,18 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
     blend_outline(gl_rows, outline, coverage);
   }
   const int out_type = d.options.precision == Precision::Half ? CV_16FC4 : CV_32FC4;
-  if (d.scale() == 1 && gl_rows.type() == out_type) {
-    // Flipped straight into a buffer of the full target size, made once: the viewport
-    // changes size every tick and a new image each time costs page faults.
-    if (d.pixels_store.empty()) d.pixels_store.create(d.height, d.width, out_type);
-    d.pixels = d.pixels_store(cv::Rect(0, 0, w, h));
-    cv::flip(gl_rows, d.pixels, 0);
-    d.times.draw_us = us(t0, t1);
-    d.times.resolve_us = us(t1, t2);
-    d.times.readback_us = us(t2, Clock::now());
-    return d.pixels;
-  }
-  cv::Mat full;
-  cv::flip(gl_rows, full, 0);
   if (d.scale() > 1) {
+    cv::Mat full = gl_rows;
     if (full.depth() != CV_32F) full.convertTo(full, CV_32F);  // cv::resize has no half path
-    cv::Mat down;
-    cv::resize(full, down, cv::Size(d.view_w, d.view_h), 0, 0, cv::INTER_AREA);
-    full = down;
+    cv::resize(full, d.converted, cv::Size(d.view_w, d.view_h), 0, 0, cv::INTER_AREA);
+    if (out_type == CV_16FC4) d.converted.convertTo(d.converted, CV_16F);
+    d.pixels = d.converted;
+  } else if (gl_rows.type() != out_type) {
+    gl_rows.convertTo(d.converted, CV_MAT_DEPTH(out_type));  // a half target the driver read as float
+    d.pixels = d.converted;
+  } else {
+    d.pixels = gl_rows;  // the readback itself, until the next draw
   }
-  if (d.options.precision == Precision::Half && full.depth() != CV_16F) full.convertTo(d.pixels, CV_16F);
-  else d.pixels = full;
   d.times.draw_us = us(t0, t1);
   d.times.resolve_us = us(t1, t2);
   d.times.readback_us = us(t2, Clock::now());

@@ -130,7 +130,9 @@ TEST(Outline, CountedSamplesMatchABruteForceCountWithAnyThreadCount) {
   cv::circle(drawn, {30, 30}, 7, cv::Scalar(255), cv::FILLED);
   const OutlineMask m = outline_mask(rgba_of(drawn, CV_32F));
   const std::vector<glm::vec2> samples = sample_positions(2);
-  for (bool cull : {false, true}) {
+  for (const auto& [cull, front] : {std::pair{false, FrontFace::CounterClockwise}, std::pair{true, FrontFace::CounterClockwise},
+                                     std::pair{true, FrontFace::Clockwise}}) {
+    const float front_sign = front == FrontFace::Clockwise ? -1.0f : 1.0f;
     std::vector<uint16_t> want(static_cast<size_t>(w) * h, 0);
     const NearOutline near = triangles_near_outline(pos, idx, glm::mat4(1.0f), w, h, m);
     for (uint32_t t = 0; t < 60; ++t) {
@@ -139,7 +141,7 @@ TEST(Outline, CountedSamplesMatchABruteForceCountWithAnyThreadCount) {
         v[k] = glm::vec2(std::nearbyint((pos[3 * t + k].x + 1.0f) * 0.5f * w * 256.0f),
                          std::nearbyint((pos[3 * t + k].y + 1.0f) * 0.5f * h * 256.0f)) / 256.0f;  // ties to even
       const float area = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[1].y - v[0].y) * (v[2].x - v[0].x);
-      if (area == 0 || (cull && area < 0)) continue;
+      if (area == 0 || (cull && area * front_sign < 0)) continue;
       const float sign = area > 0 ? 1.0f : -1.0f;
       auto edge = [&](glm::vec2 a, glm::vec2 b, glm::vec2 p) { return sign * ((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x)); };
       for (uint32_t i : m.pixels)
@@ -153,13 +155,13 @@ TEST(Outline, CountedSamplesMatchABruteForceCountWithAnyThreadCount) {
     for (int n : {1, 2, 3}) {
       cv::setNumThreads(n);
       got.emplace_back(static_cast<size_t>(w) * h, 0);
-      (void)count_outline_samples(near, cull, m, samples, got.back());
+      (void)count_outline_samples(near, cull, front, m, samples, got.back());
     }
     cv::setNumThreads(threads);
     size_t covered = 0;
     for (uint16_t b : want) covered += b != 0;
     EXPECT_GT(covered, 20u) << "the test must cover outline samples";
-    for (const auto& g : got) EXPECT_EQ(g, want) << "cull " << cull;
+    for (const auto& g : got) EXPECT_EQ(g, want) << "cull " << cull << " front " << static_cast<int>(front);
   }
 }
 

@@ -15,8 +15,8 @@
 //     against the kept triangles, culled as GL culls them, no depth test.
 //   - blend_outline: the outline's pixels scaled by their coverage; an undrawn one takes
 //     the mean colour of its drawn 4-neighbours.
-// Pixels are in the image's own rows (the renderer passes GL's, bottom first); window
-// coordinates have y along those rows. Images are CV_16FC4 or CV_32FC4, premultiplied.
+// Pixels are in the image's own rows (the renderer passes GL's, which are the image's
+// top first because it draws upside down); window coordinates have y along those rows. Images are CV_16FC4 or CV_32FC4, premultiplied.
 //
 // Threading: free functions; triangles_near_outline and count_outline_samples split
 // their work over cv::parallel_for_ in fixed chunks (triangles) and fixed row stripes
@@ -83,11 +83,17 @@ NearOutline triangles_near_outline(const std::vector<glm::vec3>& positions, cons
 /// Direct3D's), otherwise an n-rooks grid (every sample on its own row and column).
 std::vector<glm::vec2> sample_positions(int n);
 
+/// Which winding, in window coordinates, faces the camera (glFrontFace's).
+enum class FrontFace : uint32_t {
+  CounterClockwise = 1,  ///< GL's default
+  Clockwise = 2,         ///< the renderer's: it draws upside down (renderer.cpp)
+};
+
 /// OR-s into `bits` (one per pixel, bit s for sample s) the samples of every outline
-/// pixel that a triangle of `near` covers (counter-clockwise is front; back faces
-/// skipped when `cull_back_faces`; zero-area triangles cover nothing). `near` must not
-/// be `clipped`. Returns how many triangles reach an outline cell.
-size_t count_outline_samples(const NearOutline& near, bool cull_back_faces, const OutlineMask& mask,
+/// pixel that a triangle of `near` covers (back faces, by `front`, skipped when
+/// `cull_back_faces`; zero-area triangles cover nothing). `near` must not be `clipped`.
+/// Returns how many triangles reach an outline cell.
+size_t count_outline_samples(const NearOutline& near, bool cull_back_faces, FrontFace front, const OutlineMask& mask,
                              const std::vector<glm::vec2>& samples, std::vector<uint16_t>& bits);
 
 /// Antialiasing::Silhouette's last step on `rgba` (the image `mask` was made from):
