@@ -1,7 +1,7 @@
 // The avatar layer, stage by stage, beside a full-frame RGBA-float memcpy measured in
 // the same run (baseline_bench.cpp, run first): render (GL draw, multisample resolve and half readback, on the render
 // thread, each also timed alone),
-// the covered-rectangle scan, the layer write (float or half, with the key gain), and
+// the layer write (float or half, with the key gain), and
 // the layer clear (none with a 1.1 data window; the whole frame for a 1.0 host). The
 // colour stage is absent per frame by design: the texture is converted into the working
 // space once, at load (BM_AvatarTextureToWorking measures that once-only cost).
@@ -51,7 +51,7 @@ void BM_AvatarStages(benchmark::State& state) {
   faceover::anim::FapFrame frame;
   frame.fap[47] = 3000;  // a little pitch and yaw, as a live head has
   frame.fap[48] = -5000;
-  double colour_pass = 0, colour_readback = 0, coverage_pass = 0, coverage_tris = 0, render = 0, draw = 0, resolve = 0, readback = 0, scan = 0, write = 0, clear = 0, deform = 0, covered = 0;
+  double colour_pass = 0, colour_readback = 0, coverage_pass = 0, coverage_tris = 0, render = 0, draw = 0, resolve = 0, readback = 0, write = 0, clear = 0, deform = 0, covered = 0;
   (void)avatar.render(frame, settings, {});  // load and open the context outside the timing
   const double cpu0 = process_cpu_us();
   for (auto _ : state) {
@@ -72,7 +72,6 @@ void BM_AvatarStages(benchmark::State& state) {
     draw += tile.times.draw_us;
     resolve += tile.times.resolve_us;
     readback += tile.times.readback_us;
-    scan += tile.times.scan_us;
     coverage_tris += static_cast<double>(tile.times.coverage_triangles);
     colour_pass += tile.times.colour_pass_us;
     colour_readback += tile.times.colour_readback_us;
@@ -90,7 +89,6 @@ void BM_AvatarStages(benchmark::State& state) {
   state.counters["coverage_pass_us"] = coverage_pass / n;
   state.counters["resolve_us"] = resolve / n;
   state.counters["readback_us"] = readback / n;
-  state.counters["scan_us"] = scan / n;
   state.counters["write_us"] = write / n;
   state.counters["clear_us"] = clear / n;
   state.counters["window_frac"] = covered / n;

@@ -235,6 +235,9 @@ struct AvatarLayer::State {
     }
     tile.context_draws_before = draws;
     tile.image = renderer->render_pixels(items, camera, glm::vec4(0.0f), light);
+    // The data window need hold no more than the pixels with alpha, which the renderer
+    // knows from the outline's mask without reading the tile again.
+    tile.tight = renderer->last_drawn_rect();
     ++draws;
     tile.times.render_us = since_us(t1);
     const render::RenderTimes rt = renderer->last_times();
@@ -390,26 +393,6 @@ AvatarTile AvatarLayer::render(const anim::FapFrame& frame, const Settings& sett
   drawn.head_height = active_->key.head_height;
   drawn.antialias = active_->key.antialias;
   active_->thread->run([&, s = active_->state.get()] { s->draw(frame, drawn, follow_offset_es, tile); });
-  const auto t2 = std::chrono::steady_clock::now();
-  // The part of the tile the head covers: the data window need hold no more.
-  // Half floats: any bit set but the sign is a non-zero alpha. Each row is searched from
-  // both ends, so the head's inside is never read.
-  const cv::Mat& im = tile.image;
-  int x0 = im.cols, y0 = im.rows, x1 = -1, y1 = -1;
-  for (int y = 0; y < im.rows; ++y) {
-    const uint16_t* row = im.ptr<uint16_t>(y);
-    int l = 0;
-    while (l < im.cols && (row[4 * l + 3] & 0x7fffu) == 0) ++l;
-    if (l == im.cols) continue;
-    int r = im.cols - 1;
-    while ((row[4 * r + 3] & 0x7fffu) == 0) --r;
-    x0 = std::min(x0, l);
-    x1 = std::max(x1, r);
-    y0 = std::min(y0, y);
-    y1 = y;
-  }
-  tile.tight = x1 < 0 ? cv::Rect() : cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
-  tile.times.scan_us = since_us(t2);
   return tile;
 }
 

@@ -80,7 +80,6 @@ struct AvatarTile {
     double draw_us = 0;      ///< GL clear, vertex uploads and draw until the rasteriser is done
     double resolve_us = 0;   ///< the multisample resolve (glBlitFramebuffer)
     double readback_us = 0;  ///< glReadPixels of the half target and the row flip
-    double scan_us = 0;      ///< finding the covered rectangle
     size_t coverage_triangles = 0;  ///< drawn by the silhouette's coverage pass
     double colour_pass_us = 0;      ///< draw_us's parts (render::RenderTimes)
     double colour_readback_us = 0;

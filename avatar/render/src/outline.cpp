@@ -30,20 +30,25 @@ bool OutlineMask::any_cell(int x0, int y0, int x1, int y1) const {
   return at(x1 + 1, y1 + 1) - at(x0, y1 + 1) - at(x1 + 1, y0) + at(x0, y0) > 0;
 }
 
-OutlineMask outline_mask(const cv::Mat& rgba) {
+cv::Mat drawn_mask(const cv::Mat& rgba) {
   CV_Assert(rgba.type() == CV_16FC4 || rgba.type() == CV_32FC4);
-  OutlineMask m;
-  m.w = rgba.cols, m.h = rgba.rows;
-  cv::Mat alpha;
+  cv::Mat alpha, drawn;
   if (rgba.depth() == CV_16F) {
     // The half's bits as integers: positive, non-zero and not NaN is 0x0001..0x7c00.
     const cv::Mat bits(rgba.rows, rgba.cols, CV_16UC4, rgba.data, rgba.step);
     cv::extractChannel(bits, alpha, 3);
-    cv::inRange(alpha, cv::Scalar(1), cv::Scalar(0x7c00), m.drawn);
+    cv::inRange(alpha, cv::Scalar(1), cv::Scalar(0x7c00), drawn);
   } else {
     cv::extractChannel(rgba, alpha, 3);
-    cv::compare(alpha, 0.0, m.drawn, cv::CMP_GT);  // NaN compares false: undrawn
+    cv::compare(alpha, 0.0, drawn, cv::CMP_GT);  // NaN compares false: undrawn
   }
+  return drawn;
+}
+
+OutlineMask outline_mask(const cv::Mat& rgba) {
+  OutlineMask m;
+  m.w = rgba.cols, m.h = rgba.rows;
+  m.drawn = drawn_mask(rgba);
   // Outline = dilate - erode with a 4-neighbour cross; outside the image is undrawn.
   const cv::Mat cross = cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3));
   cv::Mat grown, shrunk;
@@ -241,6 +246,17 @@ void blend(cv::Mat& rgba, const OutlineMask& mask, const std::vector<float>& cov
 }
 
 }  // namespace
+
+cv::Rect blended_bounds(const OutlineMask& mask, const std::vector<float>& coverage) {
+  cv::Rect r = cv::boundingRect(mask.drawn);
+  for (size_t k = 0; k < mask.pixels.size(); ++k) {
+    const uint32_t i = mask.pixels[k];
+    if (mask.drawn.data[i] || coverage[k] <= 0.0f || coverage[k] >= 1.0f) continue;  // as blend() leaves it
+    const cv::Rect p(static_cast<int>(i % static_cast<uint32_t>(mask.w)), static_cast<int>(i / static_cast<uint32_t>(mask.w)), 1, 1);
+    r = r.empty() ? p : (r | p);
+  }
+  return r;
+}
 
 void blend_outline(cv::Mat& rgba, const OutlineMask& mask, const std::vector<float>& coverage) {
   CV_Assert(rgba.type() == CV_16FC4 || rgba.type() == CV_32FC4);

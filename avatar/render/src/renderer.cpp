@@ -257,6 +257,7 @@ struct Renderer::Impl {
   std::vector<uint8_t> readback;  // bottom row first, as GL returns it
   cv::Mat pixels;                 // rows top first: what render_pixels returns
   cv::Mat converted;              // the supersampled or converted image, where it is not the readback
+  cv::Rect drawn_rect;            // last_drawn_rect()
   RenderTimes times;
 
   [[nodiscard]] bool msaa() const { return samples > 1 && options.method == Antialiasing::Multisample; }
@@ -387,6 +388,8 @@ void Renderer::set_viewport(int width_px, int height_px) {
 }
 
 int Renderer::width_px() const { return impl_->width; }
+cv::Rect Renderer::last_drawn_rect() const { return impl_->drawn_rect; }
+
 RenderTimes Renderer::last_times() const { return impl_->times; }
 int Renderer::samples() const { return impl_->samples; }
 int Renderer::height_px() const { return impl_->height; }
@@ -722,6 +725,7 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
         coverage[k] = static_cast<float>(d.cov_readback[static_cast<size_t>(outline.pixels[k]) * channels]) / 255.0f;
     }
     blend_outline(gl_rows, outline, coverage);
+    d.drawn_rect = blended_bounds(outline, coverage);
   }
   const int out_type = d.options.precision == Precision::Half ? CV_16FC4 : CV_32FC4;
   if (d.scale() > 1) {
@@ -736,6 +740,7 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
   } else {
     d.pixels = gl_rows;  // the readback itself, until the next draw
   }
+  if (!d.silhouette()) d.drawn_rect = cv::boundingRect(drawn_mask(d.pixels));
   d.times.draw_us = us(t0, t1);
   d.times.resolve_us = us(t1, t2);
   d.times.readback_us = us(t2, Clock::now());

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <utility>
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
 #include "faceover/support/error.h"
@@ -269,6 +270,39 @@ TEST(Renderer, SilhouetteCoverageDrawnOnlyAtTheOutlineGivesTheSamePixels) {
   (void)rf.render_pixels({b}, cam);
   EXPECT_EQ(rn.last_times().coverage_triangles, rf.last_times().coverage_triangles)
       << "no triangle of the front square is drawn";
+}
+
+TEST(Renderer, LastDrawnRectIsTheBoundingBoxOfThePixelsWithAlpha) {
+  // The turned squares, moved off centre so the box is not the image's, through every
+  // antialiasing method and both precisions, into a viewport narrower than the target:
+  // the rectangle the renderer reports is exactly the box of the returned image's
+  // pixels with alpha > 0 (found here by brute force), antialiased edge included.
+  TurnedSquares sq;
+  sq.b.model = glm::translate(glm::mat4(1.0f), glm::vec3(0.25f, -0.15f, 0.0f)) * sq.b.model;
+  sq.f.model = sq.b.model;
+  for (Antialiasing method : {Antialiasing::Silhouette, Antialiasing::Multisample, Antialiasing::Supersample})
+    for (Precision precision : {Precision::Half, Precision::Float32}) {
+      Renderer r(128, 112, TargetOptions{2, method, precision});
+      r.set_viewport(100, 96);
+      cv::Mat img;
+      r.render_pixels({sq.b, sq.f}, sq.cam).convertTo(img, CV_32F);
+      ASSERT_EQ(img.size(), cv::Size(100, 96));
+      int x0 = img.cols, y0 = img.rows, x1 = -1, y1 = -1;
+      for (int y = 0; y < img.rows; ++y)
+        for (int x = 0; x < img.cols; ++x)
+          if (img.at<cv::Vec4f>(y, x)[3] > 0) {
+            x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+          }
+      ASSERT_GE(x1, 0);
+      const cv::Rect want(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+      EXPECT_GT(want.x, 0) << "the squares do not reach the image's left edge";
+      EXPECT_LT(want.br().y, img.rows) << "nor its bottom";
+      EXPECT_EQ(r.last_drawn_rect(), want) << "method " << static_cast<int>(method) << " precision "
+                                           << static_cast<int>(precision);
+    }
+  Renderer empty(64, 64, TargetOptions{2, Antialiasing::Silhouette, Precision::Half});
+  (void)empty.render_pixels({}, sq.cam);
+  EXPECT_TRUE(empty.last_drawn_rect().empty()) << "nothing drawn, no rectangle";
 }
 
 TEST(Renderer, SilhouetteCoverageCountedOnTheCpuMatchesTheMultisamplePass) {

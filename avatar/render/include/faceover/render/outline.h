@@ -56,6 +56,10 @@ struct OutlineMask {
   [[nodiscard]] bool any_cell(int x0, int y0, int x1, int y1) const;
 };
 
+/// Where `rgba` (CV_16FC4 or CV_32FC4) is drawn: CV_8UC1, 255 where alpha > 0 (a
+/// half's alpha read by its bits, as below).
+cv::Mat drawn_mask(const cv::Mat& rgba);
+
 /// The outline of `rgba` (CV_16FC4 or CV_32FC4). A half's alpha is read by its bits
 /// (drawn: 0x0001..0x7c00, positive and not NaN, as `a > 0` for a float).
 OutlineMask outline_mask(const cv::Mat& rgba);
@@ -101,5 +105,9 @@ size_t count_outline_samples(const NearOutline& near, bool cull_back_faces, Fron
 /// scaled by it; an undrawn one takes the mean unpremultiplied colour of its drawn
 /// 4-neighbours times it. Coverage 0 or 1 leaves a pixel as drawn.
 void blend_outline(cv::Mat& rgba, const OutlineMask& mask, const std::vector<float>& coverage);
+
+/// The bounding box of the pixels with alpha > 0 after blend_outline(rgba, mask,
+/// coverage): the drawn ones and the undrawn outline pixels it fills. Empty if none.
+cv::Rect blended_bounds(const OutlineMask& mask, const std::vector<float>& coverage);
 
 }  // namespace faceover::render

@@ -192,7 +192,7 @@ struct TargetOptions {
 struct RenderTimes {
   double draw_us = 0;      ///< clear, uploads, draw calls, until the rasteriser is done
   double resolve_us = 0;   ///< the multisample resolve (glBlitFramebuffer); 0 otherwise
-  double readback_us = 0;  ///< glReadPixels, the row flip, the supersample filter
+  double readback_us = 0;  ///< glReadPixels, the outline's blend, the supersample filter
                            ///< (Silhouette: the colour's readback is in draw_us, it
                            ///< comes before the coverage pass)
   size_t coverage_triangles = 0;  ///< Silhouette: triangles the coverage counted (CPU) or
@@ -268,13 +268,16 @@ class Renderer {
                    glm::vec4 clear = glm::vec4(0.0f), const Lighting& lighting = Lighting{});
   /// The same, returning the pixels as they were read back, rows top first: CV_16FC4
   /// for Precision::Half (no float conversion anywhere), CV_32FC4 for Float32. The
-  /// matrix is valid until the next render call: it is a view into a buffer of the
-  /// target's size that every render reuses (its rows are not contiguous when the
-  /// viewport is narrower than the target).
+  /// matrix is valid until the next render call: it is a view into the readback
+  /// buffer that every render reuses.
   cv::Mat render_pixels(const std::vector<DrawItem>& items, const Camera& camera,
                         glm::vec4 clear = glm::vec4(0.0f), const Lighting& lighting = Lighting{});
   /// The stages of the last render.
   [[nodiscard]] RenderTimes last_times() const;
+  /// The bounding box of the last render's pixels with alpha > 0 (image coordinates;
+  /// empty if none), found from the outline's mask where the silhouette is antialiased
+  /// (no second pass over the image): what a caller's data window must hold.
+  [[nodiscard]] cv::Rect last_drawn_rect() const;
   /// The multisample count in use (1 without multisampling).
   [[nodiscard]] int samples() const;
 
