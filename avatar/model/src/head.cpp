@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "faceover/support/error.h"
+#include "faceover/support/parallel.h"
 
 namespace faceover::model {
 
@@ -156,14 +157,14 @@ void VertexNormals::compute(render::Mesh& mesh) {
       const uint32_t a = idx[3 * t], b = idx[3 * t + 1], c = idx[3 * t + 2];
       face_normals_[t] = glm::cross(p[b] - p[a], p[c] - p[a]);  // area-weighted
     }
-  });
+  }, parallel_stripes(static_cast<size_t>(n_tri)));
   cv::parallel_for_(cv::Range(0, n_vtx), [&](const cv::Range& r) {
     for (int v = r.start; v < r.end; ++v) {
       glm::vec3 sum(0.0f);
       for (uint32_t k = corner_offsets_[v]; k < corner_offsets_[v + 1]; ++k) sum += face_normals_[corner_triangles_[k]];
       sums_[v] = sum;
     }
-  });
+  }, parallel_stripes(p.size()));
   // Vertices duplicated for a uv seam share a normal so the seam does not show in shading.
   for (const auto& members : seam_groups_) {
     glm::vec3 sum(0.0f);
@@ -176,7 +177,7 @@ void VertexNormals::compute(render::Mesh& mesh) {
       const float l = glm::length(sums_[v]);
       mesh.normals[v] = l > 0 ? sums_[v] / l : glm::vec3(0, 0, 1);
     }
-  });
+  }, parallel_stripes(p.size()));
 }
 
 void compute_normals(render::Mesh& mesh, bool weld) { VertexNormals(mesh, weld).compute(mesh); }

@@ -6,6 +6,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "faceover/support/parallel.h"
+
 namespace faceover::render {
 
 namespace {
@@ -96,7 +98,7 @@ NearOutline triangles_near_outline(const std::vector<glm::vec3>& positions, cons
       used[v] = p.w <= 0 ? kBehind : (p.z >= -p.w && p.z <= p.w ? kInside : kClipped);
       if (p.w > 0) window[v] = snap((p.x / p.w + 1.0f) * sx, (p.y / p.w + 1.0f) * sy);
     }
-  });
+  }, parallel_stripes(vertices.size()));
   bool clipped = false;
   for (uint32_t v : vertices) clipped = clipped || used[v] != kInside;
   std::vector<std::vector<NearOutline::Triangle>> kept(kTriangleChunks);
@@ -125,7 +127,7 @@ NearOutline triangles_near_outline(const std::vector<glm::vec3>& positions, cons
         kept[c].push_back(tri);
       }
     }
-  });
+  }, parallel_stripes(n));
   NearOutline out;
   out.clipped = clipped;
   for (int c = 0; c < kTriangleChunks; ++c) out.triangles.insert(out.triangles.end(), kept[c].begin(), kept[c].end());
@@ -200,7 +202,7 @@ size_t count_outline_samples(const NearOutline& near, bool cull_back_faces, Fron
         }
       }
     }
-  });
+  }, parallel_stripes(boxes.size() * 8));  // a box visits several outline pixels
   return boxes.size();
 }
 
