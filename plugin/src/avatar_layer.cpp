@@ -150,6 +150,8 @@ struct AvatarLayer::State {
     view.reset();
     asset = next ? std::move(next) : load_avatar("", ocio_config, working_space, "");
     deformer = std::make_unique<puppet::Deformer>(asset->head, asset->weights);
+    // The skin's first in parts and in live: only its live vertices' normals are drawn.
+    deformer->only_skin_normals(asset->live.front().dense_vertex);
     live.clear();
     for (const AvatarAsset::LivePart& part : asset->live) live.push_back(part.mesh);
   }

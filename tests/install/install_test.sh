@@ -13,6 +13,9 @@
 #            Debian root needs debootstrap and root: scripts/test-deb-clean-root.)
 # Usage: install_test.sh BUILD_DIR SOURCE_DIR sdk|plugin|deb
 set -euo pipefail
+# Output is searched from here-strings, never `echo "$out" | grep -q`: under pipefail that
+# pipeline fails when grep exits at its first match and echo then dies of SIGPIPE (a
+# flake seen under load, session 9).
 build=$1 src=$2 what=$3
 scratch=$(mktemp -d "${TMPDIR:-/tmp}/faceover_install_${what}_XXXXXX")
 trap 'rm -rf "$scratch"' EXIT
@@ -40,14 +43,14 @@ case "$what" in
     cmake --build "$scratch/cb" > "$scratch/build.log" || { cat "$scratch/build.log"; fail "build the consumer plugin"; }
     out=$(VSP_PLUGIN_PATH="/nonexistent::$scratch/cb" "$scratch/prefix/bin/vshost" --plugin consumer_plugin --frames 3 \
           --width 32 --height 16 --sidecar "$scratch/faces.jsonl" 2>&1) || { echo "$out"; fail "vshost --plugin consumer_plugin"; }
-    echo "$out" | grep -q "loaded tv.example.consumer 1.0.0 (ABI 1.1) from $scratch/cb/consumer_plugin.so" || { echo "$out"; fail "loaded by name"; }
+    grep -qF -- "loaded tv.example.consumer 1.0.0 (ABI 1.1) from $scratch/cb/consumer_plugin.so" <<< "$out" || { echo "$out"; fail "loaded by name"; }
     [ "$(wc -l < "$scratch/faces.jsonl")" -eq 3 ] || fail "three records"
     # The current directory is never searched implicitly; ./name is explicit.
     cd "$scratch/cb"
     if out=$(env -u VSP_PLUGIN_PATH "$scratch/prefix/bin/vshost" --plugin consumer_plugin --frames 1 2>&1); then
       fail "found consumer_plugin in the current directory without being told: $out"
     fi
-    echo "$out" | grep -q "plugin 'consumer_plugin': not found on VSP_PLUGIN_PATH" || { echo "$out"; fail "the not-found message"; }
+    grep -qF -- "plugin 'consumer_plugin': not found on VSP_PLUGIN_PATH" <<< "$out" || { echo "$out"; fail "the not-found message"; }
     env -u VSP_PLUGIN_PATH "$scratch/prefix/bin/vshost" --plugin ./consumer_plugin.so --frames 1 --width 8 --height 8 2>/dev/null \
       || fail "an explicit ./path"
     ;;
@@ -55,7 +58,7 @@ case "$what" in
     install_prefix
     out=$(env -u VSP_PLUGIN_PATH "$scratch/prefix/bin/vshost" --plugin faceover --param layer_mode=transparent --frames 3 \
           --width 64 --height 36 --sidecar "$scratch/faces.jsonl" 2>&1) || { echo "$out"; fail "the installed faceover"; }
-    echo "$out" | grep -q "from $scratch/prefix/lib/vsp-plugins/faceover.so" || { echo "$out"; fail "found in lib/vsp-plugins"; }
+    grep -qF -- "from $scratch/prefix/lib/vsp-plugins/faceover.so" <<< "$out" || { echo "$out"; fail "found in lib/vsp-plugins"; }
     [ "$(wc -l < "$scratch/faces.jsonl")" -eq 3 ] || fail "three records"
     ;;
   deb)
@@ -64,7 +67,7 @@ case "$what" in
     depends=$(dpkg-deb -f "$deb" Depends)
     echo "Depends: $depends"
     for lib in libopencv libopenexr libopencolorio libaravis libc6; do
-      echo "$depends" | grep -q "$lib" || fail "Depends lacks $lib"
+      grep -qF -- "$lib" <<< "$depends" || fail "Depends lacks $lib"
     done
     dpkg-deb -c "$deb" > "$scratch/contents"
     for f in ./usr/bin/vshost ./usr/lib/vsp-plugins/faceover.so ./usr/include/vsp/vsp_plugin.h ./usr/lib/cmake/vsp/vspConfig.cmake; do
@@ -73,7 +76,7 @@ case "$what" in
     dpkg-deb -x "$deb" "$scratch/root"
     out=$(env -u VSP_PLUGIN_PATH "$scratch/root/usr/bin/vshost" --plugin faceover --param layer_mode=transparent --frames 2 \
           --width 64 --height 36 2>&1) || { echo "$out"; fail "the packaged vshost and plugin"; }
-    echo "$out" | grep -q "from $scratch/root/usr/lib/vsp-plugins/faceover.so" || { echo "$out"; fail "the packaged plugin"; }
+    grep -qF -- "from $scratch/root/usr/lib/vsp-plugins/faceover.so" <<< "$out" || { echo "$out"; fail "the packaged plugin"; }
     ;;
   *) fail "unknown check '$what'" ;;
 esac

@@ -143,41 +143,79 @@ VertexNormals::VertexNormals(const render::Mesh& mesh, bool weld) {
   for (size_t i = 0; i < corners; ++i) corner_triangles_[fill[mesh.indices[i]]++] = static_cast<uint32_t>(i / 3);
 }
 
+void VertexNormals::only(const std::vector<uint32_t>& vertices) {
+  restricted_ = !vertices.empty();
+  wanted_.clear();
+  wanted_triangles_.clear();
+  wanted_groups_.clear();
+  if (!restricted_) return;
+  const size_t n = corner_offsets_.size() - 1;
+  std::vector<uint8_t> want(n, 0);
+  for (uint32_t v : vertices) {
+    if (v >= n) throw Error("normals: only(): vertex " + std::to_string(v) + " of " + std::to_string(n));
+    want[v] = 1;
+  }
+  // A seam's members share one sum: any member wanted wants them all.
+  for (size_t g = 0; g < seam_groups_.size(); ++g)
+    if (std::any_of(seam_groups_[g].begin(), seam_groups_[g].end(), [&](uint32_t i) { return want[i] != 0; })) {
+      wanted_groups_.push_back(static_cast<uint32_t>(g));
+      for (uint32_t i : seam_groups_[g]) want[i] = 1;
+    }
+  std::vector<uint8_t> tri(corner_triangles_.empty() ? 0 : corner_triangles_.size() / 3, 0);
+  for (uint32_t v = 0; v < n; ++v) {
+    if (!want[v]) continue;
+    wanted_.push_back(v);
+    for (uint32_t k = corner_offsets_[v]; k < corner_offsets_[v + 1]; ++k) tri[corner_triangles_[k]] = 1;
+  }
+  for (uint32_t t = 0; t < tri.size(); ++t)
+    if (tri[t]) wanted_triangles_.push_back(t);
+}
+
 void VertexNormals::compute(render::Mesh& mesh) {
   const auto& p = mesh.positions;
   const auto& idx = mesh.indices;
   if (p.size() + 1 != corner_offsets_.size() || idx.size() / 3 * 3 != corner_triangles_.size())
     throw Error("normals: the mesh has " + std::to_string(p.size()) + " vertices and " + std::to_string(idx.size() / 3) +
                 " triangles, not those these normals were built for");
-  const int n_tri = static_cast<int>(idx.size() / 3), n_vtx = static_cast<int>(p.size());
-  face_normals_.resize(static_cast<size_t>(n_tri));
+  const auto n_tri = idx.size() / 3;
+  // Every vertex and triangle, or only() the wanted ones: the same sums either way.
+  const size_t tris = restricted_ ? wanted_triangles_.size() : n_tri;
+  const size_t vertices = restricted_ ? wanted_.size() : p.size();
+  const auto triangle = [&](size_t k) { return restricted_ ? wanted_triangles_[k] : static_cast<uint32_t>(k); };
+  const auto vertex = [&](size_t k) { return restricted_ ? wanted_[k] : static_cast<uint32_t>(k); };
+  face_normals_.resize(n_tri);
   sums_.resize(p.size());
-  cv::parallel_for_(cv::Range(0, n_tri), [&](const cv::Range& r) {
-    for (int t = r.start; t < r.end; ++t) {
+  cv::parallel_for_(cv::Range(0, static_cast<int>(tris)), [&](const cv::Range& r) {
+    for (int k = r.start; k < r.end; ++k) {
+      const uint32_t t = triangle(static_cast<size_t>(k));
       const uint32_t a = idx[3 * t], b = idx[3 * t + 1], c = idx[3 * t + 2];
       face_normals_[t] = glm::cross(p[b] - p[a], p[c] - p[a]);  // area-weighted
     }
-  }, parallel_stripes(static_cast<size_t>(n_tri)));
-  cv::parallel_for_(cv::Range(0, n_vtx), [&](const cv::Range& r) {
-    for (int v = r.start; v < r.end; ++v) {
+  }, parallel_stripes(tris));
+  cv::parallel_for_(cv::Range(0, static_cast<int>(vertices)), [&](const cv::Range& r) {
+    for (int k = r.start; k < r.end; ++k) {
+      const uint32_t v = vertex(static_cast<size_t>(k));
       glm::vec3 sum(0.0f);
-      for (uint32_t k = corner_offsets_[v]; k < corner_offsets_[v + 1]; ++k) sum += face_normals_[corner_triangles_[k]];
+      for (uint32_t c = corner_offsets_[v]; c < corner_offsets_[v + 1]; ++c) sum += face_normals_[corner_triangles_[c]];
       sums_[v] = sum;
     }
-  }, parallel_stripes(p.size()));
+  }, parallel_stripes(vertices));
   // Vertices duplicated for a uv seam share a normal so the seam does not show in shading.
-  for (const auto& members : seam_groups_) {
+  const size_t groups = restricted_ ? wanted_groups_.size() : seam_groups_.size();
+  for (size_t g = 0; g < groups; ++g) {
+    const auto& members = seam_groups_[restricted_ ? wanted_groups_[g] : g];
     glm::vec3 sum(0.0f);
     for (uint32_t i : members) sum += sums_[i];
     for (uint32_t i : members) sums_[i] = sum;
   }
   mesh.normals.resize(p.size());
-  cv::parallel_for_(cv::Range(0, n_vtx), [&](const cv::Range& r) {
-    for (int v = r.start; v < r.end; ++v) {
+  cv::parallel_for_(cv::Range(0, static_cast<int>(vertices)), [&](const cv::Range& r) {
+    for (int k = r.start; k < r.end; ++k) {
+      const uint32_t v = vertex(static_cast<size_t>(k));
       const float l = glm::length(sums_[v]);
       mesh.normals[v] = l > 0 ? sums_[v] / l : glm::vec3(0, 0, 1);
     }
-  }, parallel_stripes(p.size()));
+  }, parallel_stripes(vertices));
 }
 
 void compute_normals(render::Mesh& mesh, bool weld) { VertexNormals(mesh, weld).compute(mesh); }

@@ -302,6 +302,34 @@ TEST_P(DeformerTest, ParallelPosingMatchesOneThreadAndComputeNormalsBitForBit) {
   EXPECT_NE(many.normals, testing::generic_head().part(Part::Skin).mesh.normals) << "the pose must move the normals";
 }
 
+TEST_P(DeformerTest, SkinNormalsOnlyAtChosenVerticesEqualTheFullOnesBitForBit) {
+  // The live layer's restriction: a posed head's normals at every 9th skin vertex are
+  // the unrestricted ones exactly, positions are posed everywhere, and the other
+  // normals are left at the neutral's (so the restriction really skips work).
+  Deformer full = make(), some = make();
+  FacePose pose = open_jaw(full.fapu(), 300);
+  pose.head_rotation_rad = glm::vec3(0.1f, -0.3f, 0.05f);
+  std::vector<uint32_t> chosen;
+  const size_t n = testing::generic_head().part(Part::Skin).mesh.positions.size();
+  for (uint32_t v = 0; v < n; v += 9) chosen.push_back(v);
+  some.only_skin_normals(chosen);
+  const render::Mesh want = full.deform(pose).part(Part::Skin).mesh;
+  const render::Mesh got = some.deform(pose).part(Part::Skin).mesh;
+  EXPECT_EQ(got.positions, want.positions);
+  const auto& neutral = testing::generic_head().part(Part::Skin).mesh.normals;
+  size_t differ = 0, moved = 0, left = 0;
+  std::vector<uint8_t> is_chosen(n, 0);
+  for (uint32_t v : chosen) is_chosen[v] = 1;
+  for (uint32_t v : chosen) differ += got.normals[v] != want.normals[v], moved += got.normals[v] != neutral[v];
+  for (size_t v = 0; v < n; ++v) left += !is_chosen[v] && got.normals[v] == neutral[v];
+  EXPECT_EQ(differ, 0u);
+  EXPECT_GT(moved, chosen.size() / 2) << "the pose moves the chosen normals";
+  EXPECT_GT(left, n / 2) << "most others (not seam partners) are not recomputed";
+  some.only_skin_normals({});
+  EXPECT_EQ(some.deform(pose).part(Part::Skin).mesh.normals, want.normals) << "an empty list lifts the restriction";
+  EXPECT_THROW(some.only_skin_normals({static_cast<uint32_t>(n)}), Error);
+}
+
 INSTANTIATE_TEST_SUITE_P(Methods, DeformerTest, ::testing::Values(WeightMethod::Barycentric, WeightMethod::Smooth),
                          [](const auto& info) { return std::string(weight_method_name(info.param)); });
 

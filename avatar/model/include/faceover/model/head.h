@@ -132,8 +132,19 @@ class VertexNormals {
   /// `mesh` must have the vertex count and triangles this was built from (checked: an
   /// Error otherwise); only its positions are read, its normals written.
   void compute(render::Mesh& mesh);
+  /// Restricts later compute() calls to the normals of `vertices` (each computed bit for
+  /// bit as without the restriction; the others' normals are left as they were): only
+  /// their triangles' face normals and their seams' sums. For a caller that draws a
+  /// simplified mesh over a few of the vertices (the plugin's live layer: 4,500 of the
+  /// skin's 35,000). An empty list lifts it. Throws faceover::Error if a vertex does not
+  /// exist.
+  void only(const std::vector<uint32_t>& vertices);
 
  private:
+  bool restricted_ = false;
+  std::vector<uint32_t> wanted_;            // only(): the vertices and their seam partners, sorted
+  std::vector<uint32_t> wanted_triangles_;  // and every triangle they have, sorted
+  std::vector<uint32_t> wanted_groups_;     // and the seam groups they are in
   std::vector<std::vector<uint32_t>> seam_groups_;
   std::vector<uint32_t> corner_offsets_;    // per vertex + 1, into corner_triangles_
   std::vector<uint32_t> corner_triangles_;  // each vertex's triangles, in index order

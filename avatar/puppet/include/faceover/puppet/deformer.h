@@ -66,6 +66,12 @@ class Deformer {
 
   /// Poses the head; returns posed().
   const model::Head& deform(const FacePose& pose);
+  /// Later deform() calls recompute the skin's normals at `skin_vertices` only (exact,
+  /// as without this; the rest keep the neutral's): for a caller that draws a few of
+  /// the skin's vertices (the plugin's live mesh). Positions are still posed
+  /// everywhere: the normals need the neighbours'. An empty list lifts it. Throws
+  /// faceover::Error naming a vertex the skin does not have.
+  void only_skin_normals(const std::vector<uint32_t>& skin_vertices) { skin_normals_.only(skin_vertices); }
   /// The last posed head (the neutral before the first deform()).
   [[nodiscard]] const model::Head& posed() const { return posed_; }
   [[nodiscard]] const model::Head& neutral() const { return neutral_; }
