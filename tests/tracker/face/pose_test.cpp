@@ -241,5 +241,127 @@ TEST(PointPose, AnglesOfRotationHaveTheMpeg4Signs) {
   EXPECT_NEAR(angles_of_rotation(cv::Matx33d(c, -s, 0, s, c, 0, 0, 0, 1)).roll_rad, -t, 1e-12);  // left eye drops
 }
 
+// The cylinder yaw (pose.h cylinder_yaw_rad) against a head built and turned here in 3-D,
+// seen from above: the section at the scan row is a circle of radius r about the yaw axis,
+// the bridge on it straight ahead, the eyes ±ES/2 beside the bridge, and the forehead's skin
+// the arc from `left_rad` (towards the image's left) to `right_rad` (towards its right) of
+// the bridge. Every point is turned by a rotation matrix about the vertical axis and
+// projected orthographically (x = x_axis + scale·X); the head sides are the extremes of
+// the arc's points that face the camera, as the skin scan finds them. Nothing here uses the
+// model's closed form.
+struct TopViewHead {
+  double es_px = 60, r_px = 111;  // r = NHD = 1.85 × ES, the paper's head depth
+  double left_rad = 0.47, right_rad = 0.47;
+  PoseFeatures seen(double yaw_rad, double x_axis_px = 320, double scale = 1) const {
+    // yaw > 0 (MPEG-4: turn to the subject's left) takes the bridge to the image right.
+    const cv::Matx22d turn(std::cos(yaw_rad), std::sin(yaw_rad), -std::sin(yaw_rad), std::cos(yaw_rad));
+    auto view = [&](double x, double z) { return turn * cv::Vec2d(x, z); };  // (X right, Z towards the camera)
+    auto image_x = [&](double x_rotated) { return x_axis_px + scale * x_rotated; };
+    double lo = 1e9, hi = -1e9;
+    const int n = 200000;
+    for (int i = 0; i <= n; ++i) {
+      const double a = -left_rad + (left_rad + right_rad) * i / n;  // angle from the bridge
+      const cv::Vec2d p = view(r_px * std::sin(a), r_px * std::cos(a));
+      const cv::Vec2d normal = p * (1.0 / r_px);
+      if (normal[1] <= 0) continue;  // facing away: behind the head
+      lo = std::min(lo, image_x(p[0]));
+      hi = std::max(hi, image_x(p[0]));
+    }
+    PoseFeatures f;
+    f.left_eye_px = {image_x(view(es_px / 2, r_px)[0]), 150};
+    f.right_eye_px = {image_x(view(-es_px / 2, r_px)[0]), 150};
+    f.bridge_of_nose_px = {image_x(view(0, r_px)[0]), 150};
+    f.left_head_side_x_px = lo;
+    f.right_head_side_x_px = hi;
+    return f;
+  }
+};
+
+constexpr double kDeg = M_PI / 180;
+
+TEST(PoseCylinder, ATurnedHeadGivesBackItsYawFromTheNeutralFrame) {
+  // Tolerance 0.001 rad (0.06°): the arc is sampled in 200 000 steps.
+  for (const auto& [l, r] : {std::pair{27.0, 27.0}, {32.0, 22.0}, {45.0, 15.0}, {12.0, 40.0}}) {
+    TopViewHead h;
+    h.left_rad = l * kDeg;
+    h.right_rad = r * kDeg;
+    const NeutralHead n = make_neutral(h.seen(0));
+    ASSERT_NEAR(n.head_depth_px, h.r_px, 1e-9);
+    for (const double deg : {-80.0, -60.0, -45.0, -30.0, -12.0, -3.0, 0.0, 2.0, 8.0, 20.0, 40.0, 65.0, 80.0}) {
+      const double yaw = cylinder_yaw_rad(yaw_delta(h.seen(deg * kDeg)), n);
+      EXPECT_NEAR(yaw, deg * kDeg, 1e-3) << l << "/" << r << " at " << deg << "°";
+    }
+  }
+}
+
+TEST(PoseCylinder, TranslationAndDistanceWithoutRotationGiveZeroYaw) {
+  TopViewHead h;
+  h.left_rad = 30 * kDeg;
+  h.right_rad = 24 * kDeg;
+  const NeutralHead n = make_neutral(h.seen(0));
+  // Moved 73 px sideways and 35 % nearer the camera, not turned: still the neutral δ.
+  EXPECT_NEAR(cylinder_yaw_rad(yaw_delta(h.seen(0, 393, 1.35)), n), 0.0, 1e-9);
+  EXPECT_NEAR(cylinder_yaw_rad(yaw_delta(h.seen(0, 250, 0.7)), n), 0.0, 1e-9);
+  // The same turn anywhere and at any distance reads the same.
+  EXPECT_NEAR(cylinder_yaw_rad(yaw_delta(h.seen(0.35, 250, 0.7)), n), 0.35, 1e-3);
+  EXPECT_NEAR(cylinder_yaw_rad(yaw_delta(h.seen(-0.35, 393, 1.35)), n), -0.35, 1e-3);
+}
+
+TEST(PoseCylinder, ThePapersFormulaReadsATenthOfTheTurnOfSkinEdgesThatTurnWithTheHead) {
+  // Cap12's neutral head width, 1.69 NES (docs/tracker.md), centred: φ = asin(1.69 / 3.7).
+  TopViewHead h;
+  h.left_rad = h.right_rad = std::asin(1.69 / (2 * 1.85));
+  const NeutralHead n = make_neutral(h.seen(0));
+  for (const double deg : {-20.0, -5.0, 10.0, 25.0}) {
+    const PoseFeatures f = h.seen(deg * kDeg);
+    const double phi = h.left_rad;
+    // The paper's atan(δ·NHW/NHD) with δ = tan θ·tan(φ/2)/2 and NHW/NHD = 2 sin φ.
+    EXPECT_NEAR(estimate_pose(f, n).yaw_rad, std::atan(std::tan(deg * kDeg) * std::tan(phi / 2) * std::sin(phi)), 1e-4)
+        << deg;
+    EXPECT_NEAR(estimate_pose(f, n).yaw_rad / (deg * kDeg), 0.11, 0.01) << deg;  // measured on cap12: 0.12
+    EXPECT_NEAR(cylinder_yaw_rad(yaw_delta(f), n), deg * kDeg, 1e-3) << deg;
+  }
+}
+
+TEST(PoseCylinder, DeltaRisesFromMinusAHalfToAHalfAndIsTheNeutralsAtZero) {
+  for (const auto& [l, r] : {std::pair{27.0, 27.0}, {50.0, 10.0}, {5.0, 80.0}}) {
+    TopViewHead h;
+    h.left_rad = l * kDeg;
+    h.right_rad = r * kDeg;
+    const NeutralHead n = make_neutral(h.seen(0));
+    const CylinderSides c = cylinder_sides(n);
+    ASSERT_TRUE(c.valid());
+    EXPECT_NEAR(c.left_rad, l * kDeg, 1e-4);
+    EXPECT_NEAR(c.right_rad, r * kDeg, 1e-4);
+    EXPECT_NEAR(cylinder_delta(0, c), n.delta, 1e-12);
+    EXPECT_NEAR(cylinder_delta(M_PI / 2, c), 0.5, 1e-12);
+    EXPECT_NEAR(cylinder_delta(-M_PI / 2, c), -0.5, 1e-12);
+    double last = -1;
+    for (int i = -900; i <= 900; ++i) {
+      const double d = cylinder_delta(i * 0.1 * kDeg, c);
+      EXPECT_GT(d, last) << l << "/" << r << " at " << i * 0.1 << "°";
+      last = d;
+    }
+    // δ beyond the model's range: a full quarter turn, never more.
+    EXPECT_NEAR(cylinder_yaw_rad(0.7, n), M_PI / 2, 1e-9);
+    EXPECT_NEAR(cylinder_yaw_rad(-0.7, n), -M_PI / 2, 1e-9);
+  }
+}
+
+TEST(PoseCylinder, AHeadWithoutTwoSidesOrDepthGivesZero) {
+  NeutralHead n = make_neutral(neutral_features());
+  EXPECT_NE(cylinder_yaw_rad(0.1, n), 0.0);
+  NeutralHead no_width = n;
+  no_width.head_width_px = 0;
+  EXPECT_EQ(cylinder_yaw_rad(0.1, no_width), 0.0);
+  NeutralHead no_depth = n;
+  no_depth.head_depth_px = 0;
+  EXPECT_EQ(cylinder_yaw_rad(0.1, no_depth), 0.0);
+  NeutralHead outside = n;  // the neutral bridge beyond the image-left side
+  outside.delta = -0.6;
+  EXPECT_FALSE(cylinder_sides(outside).valid());
+  EXPECT_EQ(cylinder_yaw_rad(0.1, outside), 0.0);
+}
+
 }  // namespace
 }  // namespace faceover::tracker

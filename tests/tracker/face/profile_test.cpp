@@ -36,6 +36,7 @@ ActorProfile sample_profile() {
   cv::randu(p.templates.right, 0, 255);
   p.templates.eye_separation_px = 40;
   p.neutral = {140, 111, {230.5, 150.25}, 60};
+  p.neutral.delta = 0.0375;
   p.skin = SkinModel({150, 100, 160}, 22.5, 0.25);
   p.has_detectors = true;
   for (std::size_t i = 0; i < kWrinkleDetectorCount; ++i) p.detectors[i] = {10.0 + double(i), 2.5};
@@ -71,6 +72,7 @@ TEST(ActorProfile, SaveThenLoadRoundTrips) {
   EXPECT_DOUBLE_EQ(q.neutral.head_depth_px, 111);
   EXPECT_DOUBLE_EQ(q.neutral.bridge_of_nose_px.y, 150.25);
   EXPECT_DOUBLE_EQ(q.neutral.eye_separation_px, 60);
+  EXPECT_DOUBLE_EQ(q.neutral.delta, 0.0375);  // δ₀, the cylinder yaw's neutral (pose.h)
   ASSERT_TRUE(q.skin.ready());
   EXPECT_DOUBLE_EQ(q.skin.mean_ycbcr()[2], 160);
   EXPECT_DOUBLE_EQ(q.skin.max_distance(), 22.5);
@@ -229,6 +231,23 @@ TEST(ActorProfile, MouthAuThresholdsRoundTripAndVersion2StillLoads) {
   write(dir / "neg.json", R"({"format": "faceover.actor_profile", "version": 3, )" + templates +
                               R"(, "mouth_aus": {"au20_stretch_width": -1, "au16_pucker_max_width": 0.4, "au16_pucker_min_height": 0.1, "au16_pucker_min_aspect": 0.5}})");
   EXPECT_NE(error_of(dir / "neg.json").find("mouth_aus"), std::string::npos) << error_of(dir / "neg.json");
+  fs::remove_all(dir);
+}
+
+// neutral.yaw_delta (δ₀, issue 12 session 9) is written by save(); a profile written
+// before it loads with δ₀ = 0, a damaged one is refused with the field's name.
+TEST(ActorProfile, NeutralYawDeltaIsOptionalAndMustBeANumber) {
+  const fs::path dir = temp_dir("yaw_delta");
+  sample_profile().save(dir / "a.json");
+  keep_fixed_names(dir / "a.json");
+  const std::string head = R"({"format": "faceover.actor_profile", "version": 3, "templates": {"left": "a.left_eye.png", "right": "a.right_eye.png", "eye_separation_px": 40}, "neutral": {"head_width_px": 140, "head_depth_px": 111, "eye_separation_px": 60, "bridge_of_nose_px": [230.5, 150.25])";
+  write(dir / "old.json", head + "}}");
+  EXPECT_DOUBLE_EQ(ActorProfile::load(dir / "old.json").neutral.delta, 0.0);
+  EXPECT_DOUBLE_EQ(ActorProfile::load(dir / "old.json").neutral.head_width_px, 140);
+  write(dir / "new.json", head + R"(, "yaw_delta": -0.02}})");
+  EXPECT_DOUBLE_EQ(ActorProfile::load(dir / "new.json").neutral.delta, -0.02);
+  write(dir / "bad.json", head + R"(, "yaw_delta": "left"}})");
+  EXPECT_NE(error_of(dir / "bad.json").find("neutral.yaw_delta"), std::string::npos) << error_of(dir / "bad.json");
   fs::remove_all(dir);
 }
 

@@ -423,6 +423,53 @@ TEST(FusedYaw, EachEstimateDividedByItsGainThenWeighted) {
   EXPECT_THROW(set_option(c, "eye_subpixel", "2"), faceover::Error);
 }
 
+// PoseMethod::Cylinder (issue 12 session 9): the tracker's yaw is cylinder_yaw_rad of the
+// frame's δ against its neutral frame, FAP 49 follows it, the pitch stays the points'; a
+// drawn face whose features move inside the same head outline (a turn, as in
+// HeadSides.DrawnHeadSidesAndYawSign) turns the right way, a face moved as a whole does not
+// turn. pose=paper is unchanged: the paper's formula on the same frames.
+TEST(CylinderYaw, TheTrackersYawIsTheCylinderReadingOfItsDeltaAndMovingIsNotTurning) {
+  testing::DrawnFace face;
+  ActorProfile p;
+  p.templates = cut_actor_templates(face.draw(), face.left_eye(), face.right_eye(), TrackerConfig{});
+  ASSERT_TRUE(p.templates.valid());
+  TrackerConfig cyl, paper;
+  set_option(cyl, "pose", "cylinder");
+  EXPECT_EQ(cyl.pose, PoseMethod::Cylinder);
+  set_option(paper, "pose", "paper");
+  EXPECT_EQ(TrackerConfig{}.pose, PoseMethod::PointsPitch);  // not default (docs/tracker.md)
+  FaceTracker t_cyl(cyl, p), t_paper(paper, p);
+  const Observation n = t_cyl.track(face.draw(), 0);
+  (void)t_paper.track(face.draw(), 0);
+  ASSERT_TRUE(n.found);
+  ASSERT_TRUE(t_cyl.profile().neutral.valid());
+  EXPECT_NEAR(n.yaw_rad, 0.0, 1e-6);  // the neutral frame is zero by construction
+  auto delta_of = [](const Observation& o) {
+    return yaw_delta({o.left_eye_px, o.right_eye_px, o.head_sides.left_x_px, o.head_sides.right_x_px, o.bridge_of_nose_px});
+  };
+  for (const double dx : {-10.0, 8.0}) {
+    testing::DrawnFace turned = face;
+    turned.feature_dx = dx;
+    const Observation c = t_cyl.track(turned.draw(), 0), q = t_paper.track(turned.draw(), 0);
+    ASSERT_TRUE(c.found && q.found);
+    EXPECT_DOUBLE_EQ(c.yaw_rad, cylinder_yaw_rad(delta_of(c), t_cyl.profile().neutral)) << dx;
+    EXPECT_EQ(c.faps.fap49_yaw, angle_to_fap_units(c.yaw_rad));
+    EXPECT_EQ(c.faps.fap48_pitch, angle_to_fap_units(c.pitch_rad));
+    EXPECT_GT(c.yaw_rad * dx, 0.0) << dx;  // features to the image right: turned to the subject's left
+    EXPECT_GT(std::abs(c.yaw_rad), 3 * std::abs(q.yaw_rad)) << dx;  // the paper's reads a fraction
+    EXPECT_DOUBLE_EQ(q.yaw_rad, estimate_pose({q.left_eye_px, q.right_eye_px, q.head_sides.left_x_px,
+                                               q.head_sides.right_x_px, q.bridge_of_nose_px},
+                                              t_paper.profile().neutral).yaw_rad);
+  }
+  // The whole head 20 px right and 6 px down, not turned: the skin edges are found to the
+  // pixel, so δ is the neutral's within ~0.5 px / 140 px, 0.03 rad of cylinder yaw here.
+  testing::DrawnFace moved = face;
+  moved.head_centre += cv::Point2d(20, 6);
+  const Observation m = t_cyl.track(moved.draw(), 0);
+  ASSERT_TRUE(m.found);
+  EXPECT_NEAR(m.yaw_rad, 0.0, 0.03);
+}
+
 TEST(TrackerOptions, EyeOpeningAndRefineReachesParseAndRejectBadValues) {
   TrackerConfig c;
   EXPECT_FALSE(c.eye_opening_along);  // off by default: it lost on the validation clips

@@ -15,6 +15,7 @@ NeutralHead make_neutral(const PoseFeatures& f) {
   n.head_width_px = f.right_head_side_x_px - f.left_head_side_x_px;
   n.head_depth_px = kHeadDepthPerEyeSeparation * n.eye_separation_px;
   n.bridge_of_nose_px = f.bridge_of_nose_px;
+  n.delta = yaw_delta(f);
   return n;
 }
 
@@ -52,6 +53,41 @@ HeadPose estimate_pose(const PoseFeatures& f, const NeutralHead& n) {
   p.roll_rad = roll_rad(f);
   p.epsilon = n.eye_separation_px > 0 ? eye_separation_px(f) / n.eye_separation_px : 1.0;
   return p;
+}
+
+CylinderSides cylinder_sides(const NeutralHead& n) {
+  CylinderSides c;
+  if (!(n.head_width_px > 0) || !(n.head_depth_px > 0)) return c;
+  // The neutral sides' offsets from the bridge: δ₀ = (NBN − NLH)/NHW − 1/2.
+  const double left = n.head_width_px * (0.5 + n.delta), right = n.head_width_px * (0.5 - n.delta);
+  if (!(left > 0) || !(right > 0)) return c;
+  c.left_rad = std::asin(std::min(1.0, left / n.head_depth_px));
+  c.right_rad = std::asin(std::min(1.0, right / n.head_depth_px));
+  return c;
+}
+
+double cylinder_delta(double yaw_rad, const CylinderSides& c) {
+  const double t = std::clamp(yaw_rad, -M_PI / 2, M_PI / 2);
+  // In units of R: the bridge at sin θ; each side at sin(θ ± φ) until that passes the
+  // silhouette (±90°), where the side's skin has gone behind the head and the scan ends on
+  // the silhouette itself.
+  const double bridge = std::sin(t);
+  const double right = std::sin(std::min(t + c.right_rad, M_PI / 2));
+  const double left = std::sin(std::max(t - c.left_rad, -M_PI / 2));
+  return (bridge - 0.5 * (left + right)) / (right - left);
+}
+
+double cylinder_yaw_rad(double delta, const NeutralHead& n) {
+  const CylinderSides c = cylinder_sides(n);
+  if (!c.valid()) return 0.0;
+  // δ(θ) increases from −1/2 at −90° to +1/2 at +90° (PoseCylinder.DeltaIncreasesWithYaw):
+  // bisection; 32 halvings of π leave < 1e-9 rad.
+  double lo = -M_PI / 2, hi = M_PI / 2;
+  while (hi - lo > 1e-9) {
+    const double mid = 0.5 * (lo + hi);
+    (cylinder_delta(mid, c) < delta ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
 }
 
 HeadPose angles_of_rotation(const cv::Matx33d& r) {

@@ -86,6 +86,9 @@ ActorProfile ActorProfile::parse(std::string_view text, const fs::path& path, co
     const auto bn = get<std::vector<double>>(n, "bridge_of_nose_px", path, "neutral.");
     if (bn.size() != 2) fail(path, "field 'neutral.bridge_of_nose_px' must be [x, y]");
     p.neutral.bridge_of_nose_px = {bn[0], bn[1]};
+    // δ₀ (the cylinder yaw's zero), written since issue 12 session 9; absent in older
+    // profiles, whose cylinder yaw is then measured from δ = 0 (the paper's zero).
+    if (n.contains("yaw_delta")) p.neutral.delta = get<double>(n, "yaw_delta", path, "neutral.");
   }
   if (j.contains("skin")) {
     const json& s = j["skin"];
@@ -225,7 +228,8 @@ void ActorProfile::save(const fs::path& path) const {
     j["neutral"] = {{"head_width_px", neutral.head_width_px},
                     {"head_depth_px", neutral.head_depth_px},
                     {"eye_separation_px", neutral.eye_separation_px},
-                    {"bridge_of_nose_px", {neutral.bridge_of_nose_px.x, neutral.bridge_of_nose_px.y}}};
+                    {"bridge_of_nose_px", {neutral.bridge_of_nose_px.x, neutral.bridge_of_nose_px.y}},
+                    {"yaw_delta", neutral.delta}};
   if (skin.ready()) {
     const auto m = skin.mean_ycbcr();
     j["skin"] = {{"mean_ycbcr", {m[0], m[1], m[2]}}, {"max_distance", skin.max_distance()}, {"luma_weight", skin.luma_weight()}};

@@ -79,6 +79,7 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
     else if (value == "points") c.pose = PoseMethod::Points;
     else if (value == "points_pitch") c.pose = PoseMethod::PointsPitch;
     else if (value == "fused") c.pose = PoseMethod::Fused;
+    else if (value == "cylinder") c.pose = PoseMethod::Cylinder;
     else bad();
   } else if (key == "recovery") {
     if (value == "widen") c.recovery = Recovery::WidenWindow;
@@ -318,7 +319,8 @@ void FaceTracker::measure(const cv::Mat& bgr, Observation& obs) {
   PoseFeatures f{obs.left_eye_px, obs.right_eye_px, obs.head_sides.left_x_px, obs.head_sides.right_x_px, bn};
   if (!neutral_.valid() && obs.head_sides.width_px() > 0.5 * es) neutral_ = make_neutral(f);
   if (neutral_.valid()) {
-    const HeadPose pose = estimate_pose(f, neutral_);
+    HeadPose pose = estimate_pose(f, neutral_);
+    if (config_.pose == PoseMethod::Cylinder) pose.yaw_rad = cylinder_yaw_rad(pose.delta, neutral_);
     obs.yaw_rad = pose.yaw_rad;
     obs.pitch_rad = pose.pitch_rad;
     obs.roll_rad = pose.roll_rad;

@@ -34,6 +34,9 @@ struct NeutralHead {
   double head_depth_px = 0;         ///< NHD = 1.85 × NES
   cv::Point2d bridge_of_nose_px;    ///< NBN
   double eye_separation_px = 0;     ///< NES
+  /// δ₀, the neutral frame's δ (yaw_delta): where the sides sit on the cylinder of
+  /// cylinder_yaw_rad. The paper's yaw does not use it.
+  double delta = 0;
   bool valid() const { return head_width_px > 0 && eye_separation_px > 0; }
 };
 
@@ -67,6 +70,43 @@ double pitch_rad(const PoseFeatures& f, const NeutralHead& n);
 double roll_rad(const PoseFeatures& f);
 /// All three, with δ and ε.
 HeadPose estimate_pose(const PoseFeatures& f, const NeutralHead& n);
+
+// ---------------------------------------------------------------------------------------
+// Beyond the paper (issue 12, session 9): what δ means when the head sides turn with the
+// head. The paper's yaw = atan(δ·NHW/NHD) reads δ as if the sides stayed on the rotation
+// axis (the head's silhouette) while the bridge, NHD in front of it, swings by NHD·sin(yaw):
+// 1.85·π/180 = 0.032 ES per degree. The sides the tracker finds are the edges of the
+// forehead's skin (find_head_sides), points on the head's surface that turn with it:
+// against the reference on the tune clip cap12 the bridge moves only 0.0044 ES per degree
+// relative to them (docs/tracker.md), so δ, and the paper's yaw, is about a tenth of the turn.
+//
+// The cylinder model: the head's horizontal section at the scan row is a circle of radius
+// R = NHD (the paper's head depth, bridge to axis) about the yaw axis; the bridge lies on
+// it straight ahead and the sides on it at angles φ_L, φ_R from the bridge, sin φ = (the
+// neutral frame's distance from the bridge to that side) / NHD. Seen orthographically
+// after a turn θ the bridge is at R·sin θ and the sides at R·sin(θ − φ_L), R·sin(θ + φ_R);
+// a side whose angle passes ±90° has gone behind the head and the scan ends on the
+// silhouette, ±R. δ(θ) rises from −1/2 at −90° to +1/2 at +90° and equals δ₀ at θ = 0. For
+// a centred head (φ_L = φ_R = φ, both in view) δ = tan θ·tan(φ/2)/2, so the paper's
+// formula, atan(2δ·sin φ), has the small-angle gain sin φ·tan(φ/2): 0.11 for cap12's
+// NHW ≈ 1.7 NES (φ ≈ 27°); 0.12 was measured there. It is exact only for φ = 90°, sides on
+// the silhouette with NHW = 2·NHD.
+
+/// The sides' angles on the cylinder, seen from the yaw axis: φ = asin(min(1, s / NHD))
+/// with s = the neutral frame's distance from the bridge to that side (from NHW and δ₀).
+struct CylinderSides {
+  double left_rad = 0, right_rad = 0;  ///< the side at the image's left (LH) and right
+  bool valid() const { return left_rad > 0 && right_rad > 0; }
+};
+/// Invalid (zero) when NHW, NHD or either side's distance is not > 0.
+CylinderSides cylinder_sides(const NeutralHead& n);
+/// The model's δ after a turn of `yaw_rad` (clamped to ±π/2; MPEG-4 sign).
+double cylinder_delta(double yaw_rad, const CylinderSides& sides);
+/// The yaw whose model δ is `delta` (bisection to 1e-9 rad over ±π/2; δ beyond the model's
+/// ±1/2 gives ±π/2). The neutral frame is zero yaw by construction (δ = δ₀ there), so an
+/// actor whose forehead skin is not centred on the bridge is not read as turned. 0 when
+/// cylinder_sides(n) is invalid.
+double cylinder_yaw_rad(double delta, const NeutralHead& n);
 
 // ---------------------------------------------------------------------------------------
 // Beyond the paper: a pose from tracked points that separates rotation from translation

@@ -139,6 +139,10 @@ enum class PoseMethod : uint32_t {
   /// its gain (tracker° per reference°) on the tune clip cap12 (`fused_*` below), so FAP 49
   /// has the head's amplitude there. Not the default (docs/tracker.md).
   Fused,
+  /// Pitch from the points; yaw from the paper's δ read by the cylinder model (pose.h
+  /// cylinder_yaw_rad: the head sides are skin edges that turn with the head), zero at the
+  /// neutral frame (issue 12, session 9).
+  Cylinder,
 };
 
 struct TrackerConfig {
@@ -221,7 +225,7 @@ struct TrackerConfig {
 
 /// Sets one TrackerConfig field by name from text, for command lines and tools:
 /// `eye_centres` = darkest|gradient, `face_box_eyes` = 0|1, `eye_refine` = 0|1, `eye_subpixel` = 0|1 (the per-frame
-/// refinement's EyeCentreSearch::subpixel), `pose` = paper|points|points_pitch|fused,
+/// refinement's EyeCentreSearch::subpixel), `pose` = paper|points|points_pitch|fused|cylinder,
 /// `recovery` = widen|cascade, `recovery_eye_centres` = darkest|gradient, `mouth_open` = fixed|calibrated, `mouth_margin` = <ES>,
 /// `nose_depth` = <ES>, `eye_offset` = <ES>, `eye_opening` = 0|1, `eye_report` = iris|match|mean, `eye_refine_reach` = <ES> (the
 /// per-frame refinement's reach across the eye line, ±0.75× that up and down; 0 < r ≤ 0.5),
