@@ -80,7 +80,7 @@ double cylinder_delta(double yaw_rad, const CylinderSides& c) {
 double cylinder_yaw_rad(double delta, const NeutralHead& n) {
   const CylinderSides c = cylinder_sides(n);
   if (!c.valid()) return 0.0;
-  // δ(θ) increases from −1/2 at −90° to +1/2 at +90° (PoseCylinder.DeltaIncreasesWithYaw):
+  // δ(θ) increases from −1/2 at −90° to +1/2 at +90° (PoseCylinder.DeltaRisesFromMinusAHalfToAHalfAndIsTheNeutralsAtZero):
   // bisection; 32 halvings of π leave < 1e-9 rad.
   double lo = -M_PI / 2, hi = M_PI / 2;
   while (hi - lo > 1e-9) {

@@ -86,8 +86,8 @@ ActorProfile ActorProfile::parse(std::string_view text, const fs::path& path, co
     const auto bn = get<std::vector<double>>(n, "bridge_of_nose_px", path, "neutral.");
     if (bn.size() != 2) fail(path, "field 'neutral.bridge_of_nose_px' must be [x, y]");
     p.neutral.bridge_of_nose_px = {bn[0], bn[1]};
-    // δ₀ (the cylinder yaw's zero), written since issue 12 session 9; absent in older
-    // profiles, whose cylinder yaw is then measured from δ = 0 (the paper's zero).
+    // δ₀ (where the sides sit for the cylinder yaw), written since issue 12 session 9; an
+    // older profile lacks it and is read as δ₀ = 0: sides symmetric about the bridge.
     if (n.contains("yaw_delta")) p.neutral.delta = get<double>(n, "yaw_delta", path, "neutral.");
   }
   if (j.contains("skin")) {

@@ -191,6 +191,9 @@ struct TrackerConfig {
   EyeCentreSearch eye_refine{0.08, 0.06, 0.06, 60, true};
   /// PointsPitch won pitch on the validation clips (docs/tracker.md); its gain is 1.4–2.3×
   /// the reference's, so the avatar's pitch is exaggerated.
+  /// Its yaw is the paper's, ~0.1 of the turn; Cylinder reads the same δ with a gain near 1
+  /// (0.98 on cap12, 0.34–0.68 on four validation clips) and is not the default only because
+  /// it exceeds RealFootage's |yaw| < 0.6 rad bound on 7 cap12 frames (docs/tracker.md).
   PoseMethod pose = PoseMethod::PointsPitch;
   /// Reported eye centre (Observation::left_eye_px/right_eye_px) = the tracked iris centre
   /// moved this many ES down, perpendicular to the eye line: the eye opening's centre (what
