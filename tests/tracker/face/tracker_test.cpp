@@ -3,6 +3,8 @@
 // (tests/data/tracker/README.md), bad input, and the actor profile round trip.
 #include "faceover/tracker/tracker.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -10,6 +12,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
@@ -150,7 +153,11 @@ TEST_F(RealFootage, ObservationsAreCompleteAndConsistent) {
     EXPECT_LT(o.head_sides.left_x_px, o.right_eye_px.x);
     EXPECT_GT(o.head_sides.right_x_px, o.left_eye_px.x);
     EXPECT_LT(std::abs(o.roll_rad), 0.35);  // the actor never tilts past 20°
-    EXPECT_LT(std::abs(o.yaw_rad), 0.6);
+    // The actor never turns past 45°: the dlib reference reads at most 31.6° from the
+    // neutral frame on this clip and an independent nose-tip reading of the same landmarks
+    // 41.5° (docs/tracker.md, "Yaw: what δ measures"). The earlier 0.6 rad was a sanity bound
+    // set when the tracker's yaw was the paper's, a tenth of the turn.
+    EXPECT_LT(std::abs(o.yaw_rad), 0.785);
     EXPECT_EQ(o.faps.fap50_roll, angle_to_fap_units(o.roll_rad));
     EXPECT_GT(o.confidence, 0.f);
     EXPECT_LE(o.confidence, 1.f);
@@ -159,6 +166,23 @@ TEST_F(RealFootage, ObservationsAreCompleteAndConsistent) {
   }
   EXPECT_GT(profile_->neutral.eye_separation_px, 40);
   EXPECT_LT(profile_->neutral.eye_separation_px, 56);
+}
+
+// The default yaw turns with the head (PoseMethod::Cylinder, issue 12 session 9): over
+// the clip its spread p95 − p5 exceeds 20°, against the dlib reference's own 24.4° on this
+// clip (±12.2°, docs/tracker.md's tables). The paper's formula, a tenth of the turn, spans
+// 2.9° here, so a yaw that does not turn fails this. FAP 49 carries the same angle.
+TEST_F(RealFootage, YawTurnsWithTheHeadOverMostOfTheReferencesSpread) {
+  std::vector<double> yaw_deg;
+  for (const auto& o : *obs_) {
+    if (!o.found) continue;
+    yaw_deg.push_back(o.yaw_rad * 180.0 / M_PI);
+    EXPECT_EQ(o.faps.fap49_yaw, angle_to_fap_units(o.yaw_rad));
+  }
+  ASSERT_GT(yaw_deg.size(), 1000u);
+  std::sort(yaw_deg.begin(), yaw_deg.end());
+  const auto at = [&](double p) { return yaw_deg[std::size_t(p * double(yaw_deg.size() - 1))]; };
+  EXPECT_GT(at(0.95) - at(0.05), 20.0) << "p5 " << at(0.05) << "°, p95 " << at(0.95) << "°";
 }
 
 // What the animation chain takes: wrinkle AUs as their 0/1 state, mouth AUs as their
@@ -433,14 +457,19 @@ TEST(CylinderYaw, TheTrackersYawIsTheCylinderReadingOfItsDeltaAndMovingIsNotTurn
   ActorProfile p;
   p.templates = cut_actor_templates(face.draw(), face.left_eye(), face.right_eye(), TrackerConfig{});
   ASSERT_TRUE(p.templates.valid());
-  TrackerConfig cyl, paper;
+  EXPECT_EQ(TrackerConfig{}.pose, PoseMethod::Cylinder);  // the default since session 9 (docs/tracker.md)
+  TrackerConfig cyl, paper, points_pitch;
+  set_option(points_pitch, "pose", "points_pitch");
+  EXPECT_EQ(points_pitch.pose, PoseMethod::PointsPitch);
+  set_option(cyl, "pose", "points_pitch");
   set_option(cyl, "pose", "cylinder");
   EXPECT_EQ(cyl.pose, PoseMethod::Cylinder);
   set_option(paper, "pose", "paper");
-  EXPECT_EQ(TrackerConfig{}.pose, PoseMethod::PointsPitch);  // not default (docs/tracker.md)
-  FaceTracker t_cyl(cyl, p), t_paper(paper, p);
+  EXPECT_EQ(paper.pose, PoseMethod::Paper);
+  FaceTracker t_cyl(cyl, p), t_paper(paper, p), t_pp(points_pitch, p);
   const Observation n = t_cyl.track(face.draw(), 0);
   (void)t_paper.track(face.draw(), 0);
+  (void)t_pp.track(face.draw(), 0);
   ASSERT_TRUE(n.found);
   ASSERT_TRUE(t_cyl.profile().neutral.valid());
   EXPECT_NEAR(n.yaw_rad, 0.0, 1e-6);  // the neutral frame is zero by construction
@@ -460,6 +489,13 @@ TEST(CylinderYaw, TheTrackersYawIsTheCylinderReadingOfItsDeltaAndMovingIsNotTurn
     EXPECT_DOUBLE_EQ(q.yaw_rad, estimate_pose({q.left_eye_px, q.right_eye_px, q.head_sides.left_x_px,
                                                q.head_sides.right_x_px, q.bridge_of_nose_px},
                                               t_paper.profile().neutral).yaw_rad);
+    // The earlier default, still selectable: the paper's yaw, and the same pitch (the
+    // points') as the cylinder's — the default's change moved yaw only.
+    const Observation pp = t_pp.track(turned.draw(), 0);
+    ASSERT_TRUE(pp.found);
+    EXPECT_DOUBLE_EQ(pp.yaw_rad, q.yaw_rad) << dx;
+    EXPECT_DOUBLE_EQ(pp.pitch_rad, c.pitch_rad) << dx;
+    EXPECT_EQ(pp.faps.fap48_pitch, c.faps.fap48_pitch) << dx;
   }
   // The whole head 20 px right and 6 px down, not turned: the skin edges are found to the
   // pixel, so δ is the neutral's within ~0.5 px / 140 px, 0.03 rad of cylinder yaw here.

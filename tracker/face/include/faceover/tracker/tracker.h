@@ -134,14 +134,14 @@ enum class MouthOpen : uint32_t {
 enum class PoseMethod : uint32_t {
   Paper = 1,    ///< the paper's formulas (pose.h estimate_pose)
   Points,       ///< cv::solvePnP of eyes + nose against the neutral frame (pose.h PointPose)
-  PointsPitch,  ///< pitch from the points (translation is not rotation), yaw from the paper's head sides
+  PointsPitch,  ///< pitch from the points (translation is not rotation), yaw from the paper's head sides; the default until session 9
   /// Pitch from the points; yaw the mean of the paper's and the points', each divided by
   /// its gain (tracker° per reference°) on the tune clip cap12 (`fused_*` below), so FAP 49
   /// has the head's amplitude there. Not the default (docs/tracker.md).
   Fused,
   /// Pitch from the points; yaw from the paper's δ read by the cylinder model (pose.h
   /// cylinder_yaw_rad: the head sides are skin edges that turn with the head), zero at the
-  /// neutral frame (issue 12, session 9).
+  /// neutral frame (issue 12, session 9). The default.
   Cylinder,
 };
 
@@ -189,12 +189,13 @@ struct TrackerConfig {
   /// The per-frame search (small: templates are centred), sub-pixel: it took cap12's roll
   /// error from 0.57° to 0.47° and won roll on every validation clip (docs/tracker.md).
   EyeCentreSearch eye_refine{0.08, 0.06, 0.06, 60, true};
-  /// PointsPitch won pitch on the validation clips (docs/tracker.md); its gain is 1.4–2.3×
-  /// the reference's, so the avatar's pitch is exaggerated.
-  /// Its yaw is the paper's, ~0.1 of the turn; Cylinder reads the same δ with a gain near 1
-  /// (0.98 on cap12, 0.34–0.68 on four validation clips) and is not the default only because
-  /// it exceeds RealFootage's |yaw| < 0.6 rad bound on 7 cap12 frames (docs/tracker.md).
-  PoseMethod pose = PoseMethod::PointsPitch;
+  /// Cylinder since issue 12 session 9: its pitch is the points' (PointsPitch's, which won
+  /// pitch on the validation clips; gain 1.4–2.3× the reference's, so the avatar's pitch is
+  /// exaggerated), its yaw the paper's δ read by the cylinder model, gain 0.06 → 0.30 mean on
+  /// the validation clips and 0.12 → 0.98 on cap12 against the paper's ~0.1 of the turn, mean
+  /// validation r 0.26 → 0.28 (docs/tracker.md). `pose=points_pitch` is the earlier default
+  /// (yaw from the paper's formula), `pose=paper` the paper's method.
+  PoseMethod pose = PoseMethod::Cylinder;
   /// Reported eye centre (Observation::left_eye_px/right_eye_px) = the tracked iris centre
   /// moved this many ES down, perpendicular to the eye line: the eye opening's centre (what
   /// a landmark tracker calls the eye centre) lies below the iris's, whose top the upper lid
