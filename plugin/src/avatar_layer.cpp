@@ -67,18 +67,18 @@ puppet::WeightMethod weight_method(const std::string& name) {
   return *m;
 }
 
-// The live vertices' attributes out of their dense mesh (positions and normals each
-// tick, uvs once).
-void gather(const render::Mesh& dense, const std::vector<uint32_t>& dense_vertex, render::Mesh& live) {
+// The live vertices' attributes out of their dense mesh: positions and normals (each
+// tick), and the uvs with `uvs` (once, at load: they never change).
+void gather(const render::Mesh& dense, const std::vector<uint32_t>& dense_vertex, render::Mesh& live, bool uvs) {
   const size_t n = dense_vertex.size();
   live.positions.resize(n);
   live.normals.resize(dense.normals.empty() ? 0 : n);
-  live.uvs.resize(dense.uvs.empty() ? 0 : n);
+  if (uvs) live.uvs.resize(dense.uvs.empty() ? 0 : n);
   for (size_t i = 0; i < n; ++i) {
     const uint32_t v = dense_vertex[i];
     live.positions[i] = dense.positions[v];
     if (!live.normals.empty()) live.normals[i] = dense.normals[v];
-    if (!live.uvs.empty()) live.uvs[i] = dense.uvs[v];
+    if (uvs && !live.uvs.empty()) live.uvs[i] = dense.uvs[v];
   }
 }
 
@@ -109,7 +109,7 @@ std::shared_ptr<AvatarAsset> make_asset(std::string name, model::Head head, pupp
       }
       live.mesh.indices.push_back(live_index[v]);
     }
-    gather(part.mesh, live.dense_vertex, live.mesh);
+    gather(part.mesh, live.dense_vertex, live.mesh, true);
     asset->triangles += part.mesh.indices.size() / 3;
     asset->live_triangles += live.mesh.indices.size() / 3;
     asset->live.push_back(std::move(live));
@@ -214,7 +214,7 @@ struct AvatarLayer::State {
     // and read back: the box must hold any pose, the head fills a third of it.
     std::vector<const render::Mesh*> meshes;
     for (size_t k = 0; k < live.size(); ++k) {
-      gather(posed.parts[k].mesh, asset->live[k].dense_vertex, live[k]);
+      gather(posed.parts[k].mesh, asset->live[k].dense_vertex, live[k], false);
       meshes.push_back(&live[k]);
     }
     const cv::Rect covered = covered_rect(meshes, framing, model, this->frame, 2);

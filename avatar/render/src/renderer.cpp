@@ -254,7 +254,7 @@ struct Renderer::Impl {
   GLenum read_type = GL_FLOAT;  // what glReadPixels reads fbo as
   std::map<uint32_t, GLuint> textures;
   uint32_t next_texture = 1;
-  std::vector<uint8_t> readback;  // bottom row first, as GL returns it
+  std::vector<uint8_t> readback;  // the image, rows top first (drawn upside down)
   cv::Mat pixels;                 // rows top first: what render_pixels returns
   cv::Mat converted;              // the supersampled or converted image, where it is not the readback
   cv::Rect drawn_rect;            // last_drawn_rect()
