@@ -254,7 +254,11 @@ struct Renderer::Impl {
   GLenum read_type = GL_FLOAT;  // what glReadPixels reads fbo as
   std::map<uint32_t, GLuint> textures;
   uint32_t next_texture = 1;
-  std::vector<uint8_t> readback;  // the image, rows top first (drawn upside down)
+  // The readback: one row of the whole target's pixels, made once; each render's image
+  // (rows top first: drawn upside down) is a w x h view of its start. A cv::Mat, so an
+  // image a caller still holds keeps its memory when this renderer is gone (the plugin
+  // retires a context while the tile it drew is still being written).
+  cv::Mat readback;
   cv::Mat pixels;                 // rows top first: what render_pixels returns
   cv::Mat converted;              // the supersampled or converted image, where it is not the readback
   cv::Rect drawn_rect;            // last_drawn_rect()
@@ -604,13 +608,15 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
   // Silhouette: the colour is read back now, so the coverage is needed at its outline
   // only.
   const bool half = d.read_type == GL_HALF_FLOAT;
-  const size_t px_bytes = half ? 8 : 16;
   auto read_colour = [&] {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, d.fbo);
-    d.readback.resize(static_cast<size_t>(w) * h * px_bytes);
+    const int type = half ? CV_16FC4 : CV_32FC4;
+    if (d.readback.type() != type || d.readback.empty())
+      d.readback.create(1, d.width * d.scale() * d.height * d.scale(), type);
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
-    glReadPixels(0, 0, w, h, GL_RGBA, d.read_type, d.readback.data());
+    glReadPixels(0, 0, w, h, GL_RGBA, d.read_type, d.readback.data);
     check_gl("render");
+    return d.readback.colRange(0, w * h).reshape(0, h);
   };
   cv::Mat gl_rows;  // the readback: the image's rows top first (drawn upside down)
   OutlineMask outline;          // Silhouette: the single-sampled colour's outline
@@ -623,8 +629,7 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
     glFinish();
     const auto tc = Clock::now();
     d.times.colour_pass_us = us(t0, tc);
-    read_colour();
-    gl_rows = cv::Mat(h, w, half ? CV_16FC4 : CV_32FC4, d.readback.data());
+    gl_rows = read_colour();
     outline = outline_mask(gl_rows);
     coverage_start = Clock::now();
     d.times.colour_readback_us = us(tc, coverage_start);
@@ -710,8 +715,7 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
   }
   const auto t2 = Clock::now();
   if (!d.silhouette()) {
-    read_colour();
-    gl_rows = cv::Mat(h, w, half ? CV_16FC4 : CV_32FC4, d.readback.data());
+    gl_rows = read_colour();
   } else {
     if (coverage_by_gl) {
       glBindFramebuffer(GL_READ_FRAMEBUFFER, d.cov_fbo);

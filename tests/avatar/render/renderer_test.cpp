@@ -305,6 +305,27 @@ TEST(Renderer, LastDrawnRectIsTheBoundingBoxOfThePixelsWithAlpha) {
   EXPECT_TRUE(empty.last_drawn_rect().empty()) << "nothing drawn, no rectangle";
 }
 
+TEST(Renderer, AnImageItReturnedOutlivesTheRenderer) {
+  // The plugin retires a context (and its Renderer) while the tile that context drew is
+  // still held: the image must own a share of its memory, not point into a buffer the
+  // Renderer frees. Kept past the renderer's end and another renderer's draw, it reads
+  // as it did.
+  TurnedSquares sq;
+  cv::Mat kept, copy;
+  {
+    Renderer r(96, 96, TargetOptions{2, Antialiasing::Silhouette, Precision::Half});
+    kept = r.render_pixels({sq.b, sq.f}, sq.cam);
+    copy = kept.clone();
+  }
+  EXPECT_NE(kept.u, nullptr) << "the image shares its memory's ownership";
+  Renderer other(96, 96, TargetOptions{2, Antialiasing::Silhouette, Precision::Half});
+  (void)other.render_pixels({sq.f}, sq.cam);
+  cv::Mat a, b;
+  kept.convertTo(a, CV_32F);
+  copy.convertTo(b, CV_32F);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+}
+
 TEST(Renderer, SilhouetteCoverageCountedOnTheCpuMatchesTheMultisamplePass) {
   // The turned squares again, both ways: the outline's samples counted on the CPU and
   // GL's 4x multisample pass give the same coverage (a sample lying within the
