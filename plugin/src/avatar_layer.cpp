@@ -150,8 +150,9 @@ struct AvatarLayer::State {
     view.reset();
     asset = next ? std::move(next) : load_avatar("", ocio_config, working_space, "");
     deformer = std::make_unique<puppet::Deformer>(asset->head, asset->weights);
-    // The skin's first in parts and in live: only its live vertices' normals are drawn.
-    deformer->only_skin_normals(asset->live.front().dense_vertex);
+    // Only the skin's live vertices' normals are drawn (live[k] is head.parts[k]'s).
+    for (size_t k = 0; k < asset->live.size(); ++k)
+      if (asset->head.parts[k].part == model::Part::Skin) deformer->only_skin_normals(asset->live[k].dense_vertex);
     live.clear();
     for (const AvatarAsset::LivePart& part : asset->live) live.push_back(part.mesh);
   }

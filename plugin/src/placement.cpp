@@ -71,12 +71,6 @@ Framing frame_head(const HeadGeometry& g, const Placement& pl, const FrameFormat
   return f;
 }
 
-std::vector<const render::Mesh*> part_meshes(const model::Head& head) {
-  std::vector<const render::Mesh*> meshes;
-  for (const model::HeadPart& part : head.parts) meshes.push_back(&part.mesh);
-  return meshes;
-}
-
 cv::Rect covered_rect(const std::vector<const render::Mesh*>& meshes, const Framing& f, const glm::mat4& model,
                       const FrameFormat& frame, int margin_px) {
   const glm::mat4 mvp = f.camera.projection * f.camera.view * model;

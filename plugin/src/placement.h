@@ -65,8 +65,6 @@ Framing frame_head(const HeadGeometry& geometry, const Placement& placement, con
 /// nothing shows.
 cv::Rect covered_rect(const std::vector<const render::Mesh*>& meshes, const Framing& framing, const glm::mat4& model,
                       const FrameFormat& frame, int margin_px = 2);
-/// The meshes of every part of `head`, for covered_rect.
-std::vector<const render::Mesh*> part_meshes(const model::Head& head);
 
 /// The same view rendered into `sub` (a rectangle inside framing.box) alone: the
 /// projection is narrowed so `sub` fills the target, pixel for pixel as before.

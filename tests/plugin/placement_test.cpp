@@ -38,6 +38,13 @@ glm::dvec2 to_pixel(const Framing& f, glm::vec3 p, const glm::mat4& model = glm:
 
 }  // namespace
 
+// The meshes of every part of `head`, as covered_rect takes them.
+std::vector<const faceover::render::Mesh*> part_meshes(const faceover::model::Head& head) {
+  std::vector<const faceover::render::Mesh*> meshes;
+  for (const faceover::model::HeadPart& part : head.parts) meshes.push_back(&part.mesh);
+  return meshes;
+}
+
 TEST(Placement, MeasuresTheHead) {
   const HeadGeometry g = measure_head(test_head());
   EXPECT_FLOAT_EQ(g.height_m, 0.24f);

@@ -250,10 +250,12 @@ void blend(cv::Mat& rgba, const OutlineMask& mask, const std::vector<float>& cov
 }  // namespace
 
 cv::Rect blended_bounds(const OutlineMask& mask, const std::vector<float>& coverage) {
-  cv::Rect r = cv::boundingRect(mask.drawn);
+  // The outline alone: a drawn pixel at the drawn region's edge has an undrawn (or
+  // off-image) neighbour, so it is an outline pixel; no pass over the whole mask.
+  cv::Rect r;
   for (size_t k = 0; k < mask.pixels.size(); ++k) {
     const uint32_t i = mask.pixels[k];
-    if (mask.drawn.data[i] || coverage[k] <= 0.0f || coverage[k] >= 1.0f) continue;  // as blend() leaves it
+    if (!mask.drawn.data[i] && (coverage[k] <= 0.0f || coverage[k] >= 1.0f)) continue;  // as blend() leaves it
     const cv::Rect p(static_cast<int>(i % static_cast<uint32_t>(mask.w)), static_cast<int>(i / static_cast<uint32_t>(mask.w)), 1, 1);
     r = r.empty() ? p : (r | p);
   }

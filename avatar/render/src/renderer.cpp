@@ -261,7 +261,7 @@ struct Renderer::Impl {
   cv::Mat readback;
   cv::Mat pixels;                 // rows top first: what render_pixels returns
   cv::Mat converted;              // the supersampled or converted image, where it is not the readback
-  cv::Rect drawn_rect;            // last_drawn_rect()
+  cv::Rect drawn_rect;            // last_drawn_rect(), Silhouette (known from the outline)
   RenderTimes times;
 
   [[nodiscard]] bool msaa() const { return samples > 1 && options.method == Antialiasing::Multisample; }
@@ -392,7 +392,11 @@ void Renderer::set_viewport(int width_px, int height_px) {
 }
 
 int Renderer::width_px() const { return impl_->width; }
-cv::Rect Renderer::last_drawn_rect() const { return impl_->drawn_rect; }
+cv::Rect Renderer::last_drawn_rect() const {
+  // Only the silhouette's outline knows it for free; the other methods find it when asked.
+  if (impl_->silhouette()) return impl_->drawn_rect;
+  return impl_->pixels.empty() ? cv::Rect() : cv::boundingRect(drawn_mask(impl_->pixels));
+}
 
 RenderTimes Renderer::last_times() const { return impl_->times; }
 int Renderer::samples() const { return impl_->samples; }
@@ -744,7 +748,6 @@ cv::Mat Renderer::render_pixels(const std::vector<DrawItem>& items, const Camera
   } else {
     d.pixels = gl_rows;  // the readback itself, until the next draw
   }
-  if (!d.silhouette()) d.drawn_rect = cv::boundingRect(drawn_mask(d.pixels));
   d.times.draw_us = us(t0, t1);
   d.times.resolve_us = us(t1, t2);
   d.times.readback_us = us(t2, Clock::now());

@@ -275,8 +275,9 @@ class Renderer {
   /// The stages of the last render.
   [[nodiscard]] RenderTimes last_times() const;
   /// The bounding box of the last render's pixels with alpha > 0 (image coordinates;
-  /// empty if none), found from the outline's mask where the silhouette is antialiased
-  /// (no second pass over the image): what a caller's data window must hold.
+  /// empty if none), known from the outline's mask where the silhouette is antialiased
+  /// (no second pass over the image), found from the image when asked otherwise: what a
+  /// caller's data window must hold.
   [[nodiscard]] cv::Rect last_drawn_rect() const;
   /// The multisample count in use (1 without multisampling).
   [[nodiscard]] int samples() const;
