@@ -87,8 +87,13 @@ Conformed conform(const Head& generic, const std::map<std::string, glm::vec3>& t
     return glm::vec3(c / static_cast<double>(P.size()));
   };
   // Eyeballs follow their pupils (exact when 3.5/3.6 are targets), rigidly.
-  translate(Part::LeftEye, out.field.displacement(generic.fdps.at("3.5").position));
-  translate(Part::RightEye, out.field.displacement(generic.fdps.at("3.6").position));
+  const glm::vec3 left_eye = out.field.displacement(generic.fdps.at("3.5").position);
+  const glm::vec3 right_eye = out.field.displacement(generic.fdps.at("3.6").position);
+  translate(Part::LeftEye, left_eye);
+  translate(Part::RightEye, right_eye);
+  // The sockets stay behind their balls (optional parts: older packages have none).
+  if (h.find_part(Part::LeftEyeSocket)) translate(Part::LeftEyeSocket, left_eye);
+  if (h.find_part(Part::RightEyeSocket)) translate(Part::RightEyeSocket, right_eye);
   translate(Part::UpperTeeth, out.field.displacement(centroid(Part::UpperTeeth)));
   const glm::vec3 lower = out.field.displacement(centroid(Part::LowerTeeth));
   translate(Part::LowerTeeth, lower);

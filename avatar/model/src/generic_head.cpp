@@ -40,6 +40,7 @@ Head generate_generic_head(const GenericHeadOptions& options) {
   for (int j = 0; j < build.cols; ++j)
     skin.uvs[build.poles[static_cast<size_t>(j)]] = head_uv(skin.positions[build.pole], (j + 0.5f) / static_cast<float>(build.cols));
   for (auto [j, v] : build.lower_lip) skin.uvs[v] = skin.uvs[build.grid[build.mouth_row][j]];
+  for (auto [margin, rim] : build.margin_of) skin.uvs[margin] = skin.uvs[rim];
   compute_normals(skin);
 
   const float eye_z = eye_centre_z();
@@ -55,7 +56,22 @@ Head generate_generic_head(const GenericHeadOptions& options) {
   head.parts.push_back({Part::UpperTeeth, make_teeth(kMouthY + 0.0085f, kMouthY - 0.0003f, teeth_z, {0.65f, 0.82f})});
   head.parts.push_back({Part::LowerTeeth, make_teeth(kMouthY - 0.0009f, kMouthY - 0.0090f, teeth_z - 0.0012f, {0.65f, 0.87f})});
   head.parts.push_back({Part::Tongue, make_ellipsoid({0.0f, kMouthY - 0.0085f, teeth_z - 0.027f}, {0.019f, 0.0055f, 0.026f}, {0.76f, 0.82f})});
-  head.parts.push_back({Part::MouthCavity, make_ellipsoid({0.0f, kMouthY - 0.004f, teeth_z - 0.021f}, {0.028f, 0.0135f, 0.024f}, {0.84f, 0.82f})});
+  // The mouth cavity is a bag seen from inside (docs/modelling.md "Behind the
+  // openings"): its near wall is culled, so the teeth and tongue show against its far
+  // wall, and every ray between the lips ends on it. Square in front view, so it stays
+  // tall out to the corners, and centred near the mouth line, so a view from below
+  // through the closed lips still ends on it.
+  head.parts.push_back({Part::MouthCavity, make_ellipsoid({0.0f, kMouthY + 0.003f, teeth_z - 0.021f}, {0.044f, 0.020f, 0.024f},
+                                                          {0.84f, 0.82f}, 3.0f, Facing::Inward)});
+  // Behind each lid opening, which is wider than the ball (kEyeA > kEyeR), a socket:
+  // a bag seen from inside round the back of the ball, reaching kSocketMargin beyond
+  // the opening's corners and over the ball's top and bottom, so a ray past the ball
+  // (at the corners, or under the lids from below or above) ends on its far wall; its
+  // front stays inside the ball and under the lids' clearance.
+  const glm::vec3 socket_radii(0.0165f, 0.016f, 0.011f);
+  const float socket_z = eye_z - 0.006f;
+  head.parts.push_back({Part::LeftEyeSocket, make_ellipsoid({kEyeX, kEyeY, socket_z}, socket_radii, {0.76f, 0.90f}, 2.0f, Facing::Inward)});
+  head.parts.push_back({Part::RightEyeSocket, make_ellipsoid({-kEyeX, kEyeY, socket_z}, socket_radii, {0.84f, 0.90f}, 2.0f, Facing::Inward)});
   for (auto& hp : head.parts)
     if (hp.part != Part::Skin) compute_normals(hp.mesh);
 

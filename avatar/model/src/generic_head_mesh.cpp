@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
 
 #include "faceover/support/error.h"
 #include "generic_head_parts.h"
@@ -100,6 +101,47 @@ void orient(render::Mesh& m, const std::function<glm::vec3(glm::vec3)>& outward,
   }
   if (score < 0)
     for (size_t t = first_index; t + 2 < m.indices.size(); t += 3) std::swap(m.indices[t + 1], m.indices[t + 2]);
+}
+
+// The lids' margins: the lid is a single sheet 1.2 mm off the ball, with its rim 1 mm
+// off it, so a view from above or below (or across, at the corners, where the opening is
+// wider than the ball) saw under the rim into the hollow head. Each rim edge gets a
+// strip back to a ring just inside the ball, continuing the skin's surface: the lid's
+// thickness, facing the ball, which closes the gap between rim and ball from any view.
+// Its vertices are skin vertices (labelled and weighted as the lid they border), with
+// their rim vertex's texture coordinates (SkinBuild::margin_of).
+void add_lid_margins(SkinBuild& skin, float eye_z) {
+  render::Mesh& mesh = skin.mesh;
+  std::map<std::pair<uint32_t, uint32_t>, int> uses;
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3)
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t a = mesh.indices[t + static_cast<size_t>(e)], b = mesh.indices[t + static_cast<size_t>((e + 1) % 3)];
+      ++uses[{std::min(a, b), std::max(a, b)}];
+    }
+  std::map<uint32_t, uint32_t> margin;  // rim vertex -> its margin vertex
+  auto margin_vertex = [&](uint32_t rim) {
+    auto [it, fresh] = margin.try_emplace(rim, static_cast<uint32_t>(mesh.positions.size()));
+    if (fresh) {
+      const glm::vec3 p = mesh.positions[rim];
+      const glm::vec3 centre(p.x >= 0 ? kEyeX : -kEyeX, kEyeY, eye_z);
+      mesh.positions.push_back(centre + (kEyeR - kLidMarginInside) * glm::normalize(p - centre));
+      skin.unwrap.push_back(skin.unwrap[rim]);
+      skin.is_rim.push_back(0);
+      skin.margin_of.emplace_back(it->second, rim);
+    }
+    return it->second;
+  };
+  const size_t kept = mesh.indices.size();
+  for (size_t t = 0; t + 2 < kept; t += 3)
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t a = mesh.indices[t + static_cast<size_t>(e)], b = mesh.indices[t + static_cast<size_t>((e + 1) % 3)];
+      if (!skin.is_rim[a] || !skin.is_rim[b] || uses.at({std::min(a, b), std::max(a, b)}) != 1) continue;
+      // The neighbour across a -> b runs b -> a: the strip keeps the skin's winding.
+      const uint32_t ma = margin_vertex(a), mb = margin_vertex(b);
+      add_tri(mesh, b, a, ma);
+      add_tri(mesh, b, ma, mb);
+    }
+  if (margin.empty()) throw Error("generic head: the eye openings have no rim edges");
 }
 
 }  // namespace
@@ -260,6 +302,7 @@ SkinBuild build_skin(int cols) {
     p.z = eye_z + std::sqrt(std::max(kEyeR * kEyeR - rr * rr, 0.0f)) + 0.0010f;
     skin.is_rim[v] = 1;
   }
+  add_lid_margins(skin, eye_z);
   skin.is_face_grid.assign(mesh.positions.size(), 1);
   orient(mesh, [](glm::vec3 p) { return glm::vec3(p.x, p.y > 0.03f ? p.y - 0.03f : 0.0f, p.z + 0.005f); });
   return skin;
@@ -392,6 +435,7 @@ void compact(SkinBuild& skin) {
   for (auto& row : skin.grid)
     for (uint32_t& v : row) v = remap[v];
   for (auto& [j, v] : skin.lower_lip) v = remap[v];
+  for (auto& [m, rim] : skin.margin_of) m = remap[m], rim = remap[rim];
   skin.pole = remap[skin.pole];
   for (uint32_t& v : skin.poles) v = remap[v];
   for (auto& ear : skin.ears)
@@ -461,8 +505,12 @@ render::Mesh make_teeth(float y_top, float y_bottom, float z_front, glm::vec2 uv
   return m;
 }
 
-// An ellipsoid (tongue, mouth cavity) with its axis along z: vertex 0 is the front pole.
-render::Mesh make_ellipsoid(glm::vec3 centre, glm::vec3 radii, glm::vec2 uv0) {
+// An ellipsoid (tongue, mouth cavity, eye sockets) with its axis along z: vertex 0 is the
+// front pole. Each ring is a superellipse of exponent `ring_exponent` (2: an ellipse;
+// higher: squarer, so a bag stays tall out to its sides). `facing` Inward turns its front
+// faces to the inside: a bag seen from within (its near wall is culled, so it hides
+// nothing in front of its far wall, and any ray that enters it ends on that wall).
+render::Mesh make_ellipsoid(glm::vec3 centre, glm::vec3 radii, glm::vec2 uv0, float ring_exponent, Facing facing) {
   render::Mesh m;
   const int rings = 12, segs = 24;
   m.positions.push_back(centre + glm::vec3(0, 0, radii.z));
@@ -470,14 +518,17 @@ render::Mesh make_ellipsoid(glm::vec3 centre, glm::vec3 radii, glm::vec2 uv0) {
   for (int i = 1; i < rings; ++i)
     for (int s = 0; s < segs; ++s) {
       const float a = kPi * i / rings, psi = 2 * kPi * s / segs;
-      m.positions.push_back(centre + glm::vec3(radii.x * std::sin(a) * std::cos(psi), radii.y * std::sin(a) * std::sin(psi), radii.z * std::cos(a)));
+      auto ring = [ring_exponent](float v) { return std::copysign(std::pow(std::abs(v), 2.0f / ring_exponent), v); };
+      m.positions.push_back(centre + glm::vec3(radii.x * std::sin(a) * ring(std::cos(psi)),
+                                               radii.y * std::sin(a) * ring(std::sin(psi)), radii.z * std::cos(a)));
       m.uvs.push_back(uv0 + glm::vec2(0.06f * i / rings, 0.04f * s / segs));
     }
   const uint32_t back = static_cast<uint32_t>(m.positions.size());
   m.positions.push_back(centre - glm::vec3(0, 0, radii.z));
   m.uvs.push_back(uv0 + glm::vec2(0.06f, 0));
   add_pole_to_pole_faces(m, rings, segs, back);
-  orient(m, [centre](glm::vec3 p) { return p - centre; });
+  const float sign = facing == Facing::Outward ? 1.0f : -1.0f;
+  orient(m, [centre, sign](glm::vec3 p) { return sign * (p - centre); });
   return m;
 }
 

@@ -150,6 +150,7 @@ void paint_texture(Head& head, const SkinBuild& skin, int size_px) {
     glm::vec4 c = paint.lin(236, 230, 214);
     if (hp.part == Part::Tongue) c = paint.lin(176, 92, 92);
     if (hp.part == Part::MouthCavity) c = paint.lin(62, 24, 26);
+    if (hp.part == Part::LeftEyeSocket || hp.part == Part::RightEyeSocket) c = paint.lin(190, 118, 112);  // conjunctiva
     if (hp.part == Part::Skin) c = paint.lin(214, 168, 146);
     colours.emplace_back(hp.mesh.positions.size(), c);
     meshes.push_back(&hp.mesh);

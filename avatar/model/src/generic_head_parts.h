@@ -24,6 +24,7 @@ inline constexpr float kEyeX = 0.032f, kEyeY = 0.0f;        // eye centres
 inline constexpr float kEyeA = 0.0135f;                     // half-width of the lid opening
 inline constexpr float kEyeBUp = 0.0058f, kEyeBDown = 0.0046f;
 inline constexpr float kEyeR = 0.0122f;                     // eyeball radius
+inline constexpr float kLidMarginInside = 0.0003f;          // the lid margins' inner ring, inside the ball
 inline constexpr float kEyeU = 0.53f, kEyeV = 0.9f;         // the iris island's centre in uv
 inline constexpr float kMouthY = -0.062f;                   // the mouth line (rows hit it exactly)
 inline constexpr float kMouthHalfW = 0.0245f;
@@ -54,6 +55,7 @@ struct SkinBuild {
   int cols = 0, mouth_row = -1;
   std::vector<std::vector<uint32_t>> grid;  // [row][col]
   std::map<int, uint32_t> lower_lip;        // mouth column -> duplicated (lower lip) vertex
+  std::vector<std::pair<uint32_t, uint32_t>> margin_of;  // lid margin vertex -> the rim vertex it hangs from
   int mouth_left_corner_col = -1, mouth_right_corner_col = -1;
   uint32_t pole = 0;             // the crown vertex of the front column (FDP 11.4)
   std::vector<uint32_t> poles;   // the crown, one per column
@@ -73,7 +75,9 @@ void add_ear(SkinBuild& skin, bool left);
 void compact(SkinBuild& skin);
 render::Mesh make_eyeball(float centre_x, float centre_z);
 render::Mesh make_teeth(float y_top, float y_bottom, float z_front, glm::vec2 uv0);
-render::Mesh make_ellipsoid(glm::vec3 centre, glm::vec3 radii, glm::vec2 uv0);
+enum class Facing { Outward = 1, Inward = 2 };
+render::Mesh make_ellipsoid(glm::vec3 centre, glm::vec3 radii, glm::vec2 uv0, float ring_exponent = 2.0f,
+                            Facing facing = Facing::Outward);
 /// The labels of docs/modelling.md "Skin regions".
 std::vector<SkinRegion> label_skin_regions(const SkinBuild& skin, const render::Mesh& skin_mesh, float chin_y,
                                            float nose_base_y);

@@ -371,9 +371,13 @@ const model::Head& Deformer::deform(const FacePose& pose) {
       m.normals[v] = turn * m0.normals[v];
     }
   }
-  // The upper teeth stay with the skull: start from the neutral, like every rigid part.
-  posed_.part(Part::UpperTeeth).mesh.positions = neutral_.part(Part::UpperTeeth).mesh.positions;
-  posed_.part(Part::UpperTeeth).mesh.normals = neutral_.part(Part::UpperTeeth).mesh.normals;
+  // The upper teeth and the eye sockets stay with the skull: start from the neutral.
+  for (size_t k = 0; k < posed_.parts.size(); ++k) {
+    const Part part = posed_.parts[k].part;
+    if (part != Part::UpperTeeth && part != Part::LeftEyeSocket && part != Part::RightEyeSocket) continue;
+    posed_.parts[k].mesh.positions = neutral_.parts[k].mesh.positions;
+    posed_.parts[k].mesh.normals = neutral_.parts[k].mesh.normals;
+  }
   // 6. The head turns about the top of the spine, the neck blending it out.
   const glm::quat head = head_rotation(pose);
   const bool turned = glm::angle(head) > 1e-7f;

@@ -31,7 +31,9 @@ render::DeformKind kind_of(Part part) {
     case Part::Skin: return render::DeformKind::Skin;
     case Part::LeftEye: return render::DeformKind::LeftEye;
     case Part::RightEye: return render::DeformKind::RightEye;
-    case Part::UpperTeeth: return render::DeformKind::Skull;
+    case Part::UpperTeeth:
+    case Part::LeftEyeSocket:
+    case Part::RightEyeSocket: return render::DeformKind::Skull;
     case Part::LowerTeeth:
     case Part::Tongue: return render::DeformKind::Jaw;
     case Part::MouthCavity: return render::DeformKind::JawBlend;

@@ -1,7 +1,11 @@
 // The generic head: size, parts, all 84 FDPs, open mouth line, symmetry, unwrap.
 #include <cmath>
 #include <set>
+#include <tuple>
+#include <map>
 
+#define GLM_ENABLE_EXPERIMENTAL  // glm::intersectRayTriangle
+#include <glm/gtx/intersect.hpp>
 #include <gtest/gtest.h>
 
 #include "faceover/model/head.h"
@@ -15,7 +19,8 @@ namespace {
 TEST(GenericHead, HasSkinOfThousandsOfVerticesAndSeparateRigidParts) {
   const Head& h = testing::generic_head();
   EXPECT_GT(h.part(Part::Skin).mesh.positions.size(), 5000u);
-  for (Part p : {Part::LeftEye, Part::RightEye, Part::UpperTeeth, Part::LowerTeeth, Part::Tongue, Part::MouthCavity})
+  for (Part p : {Part::LeftEye, Part::RightEye, Part::UpperTeeth, Part::LowerTeeth, Part::Tongue, Part::MouthCavity,
+                 Part::LeftEyeSocket, Part::RightEyeSocket})
     EXPECT_GT(h.part(p).mesh.indices.size(), 100u) << part_name(p);
   EXPECT_NO_THROW(h.validate("generic"));
   // Every vertex is used by a triangle (mesh files drop unused ones).
@@ -136,17 +141,58 @@ TEST(GenericHead, SkinRegionsLabelTheLipsAndLidsAndTheirFdps) {
   EXPECT_EQ(skin_region_from_name(skin_region_name(SkinRegion::LowerEyelid)), SkinRegion::LowerEyelid);
 }
 
+// Whether a ray from `from` along `dir` meets a triangle of `m`. It starts a hundredth of
+// a millimetre off `from`: the parts' vertices lie on the rows and rings of the meshes'
+// own edges (the mouth line, the balls' equators), where a ray along an edge can slip
+// between its two triangles.
+bool ray_meets(const render::Mesh& m, glm::vec3 from, glm::vec3 dir) {
+  from += glm::vec3(1.1e-5f, 1.3e-5f, 0.7e-5f);
+  for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+    glm::vec2 bary;
+    float distance = 0;
+    if (glm::intersectRayTriangle(from, dir, m.positions[m.indices[t]], m.positions[m.indices[t + 1]],
+                                  m.positions[m.indices[t + 2]], bary, distance) && distance > 0)
+      return true;
+  }
+  return false;
+}
+
+// How many of the part's front faces look at its centroid: a bag seen from inside.
+double share_facing_inward(const render::Mesh& m) {
+  glm::dvec3 c(0);
+  for (const auto& p : m.positions) c += glm::dvec3(p);
+  c /= static_cast<double>(m.positions.size());
+  size_t inward = 0, n = 0;
+  for (size_t t = 0; t + 2 < m.indices.size(); t += 3, ++n) {
+    const glm::vec3 a = m.positions[m.indices[t]], b = m.positions[m.indices[t + 1]], d = m.positions[m.indices[t + 2]];
+    inward += glm::dot(glm::dvec3(glm::cross(b - a, d - a)), glm::dvec3((a + b + d) / 3.0f) - c) < 0;
+  }
+  return static_cast<double>(inward) / static_cast<double>(n);
+}
+
 TEST(GenericHead, MouthCavityAndTeethSitBehindTheLips) {
   const Head& h = testing::generic_head();
   const float lips_z = std::min(h.fdps.at("8.1").position.z, h.fdps.at("8.2").position.z);
   const float corner_x = h.fdps.at("8.3").position.x;
+  const render::Mesh& skin = h.part(Part::Skin).mesh;
   for (Part p : {Part::MouthCavity, Part::UpperTeeth, Part::LowerTeeth, Part::Tongue})
     for (const auto& q : h.part(p).mesh.positions) {
       ASSERT_LT(q.z, lips_z - 0.003f) << part_name(p);
-      // Teeth and tongue within the mouth's width; the cavity a little wider (so the
-      // open corners show it) but well inside the cheeks (the face is ~130 mm wide).
-      ASSERT_LT(std::abs(q.x), corner_x + (p == Part::MouthCavity ? 0.006f : 0.002f)) << part_name(p);
+      // Teeth and tongue within the mouth's width.
+      if (p != Part::MouthCavity) {
+        ASSERT_LT(std::abs(q.x), corner_x + 0.002f) << part_name(p);
+      }
     }
+  // The cavity is wider than the mouth (a pulled corner seen from the side still ends
+  // on it) and inside the head: the skin is in front of every vertex and beside it.
+  float cavity_x = 0;
+  for (const auto& q : h.part(Part::MouthCavity).mesh.positions) {
+    cavity_x = std::max(cavity_x, std::abs(q.x));
+    ASSERT_TRUE(ray_meets(skin, q, {0, 0, 1})) << "cavity vertex at " << q.x << " " << q.y << " " << q.z;
+    ASSERT_TRUE(ray_meets(skin, q, {q.x >= 0 ? 1.0f : -1.0f, 0, 0})) << "cavity vertex at " << q.x << " " << q.y << " " << q.z;
+  }
+  EXPECT_GT(cavity_x, corner_x + 0.015f);
+  EXPECT_EQ(share_facing_inward(h.part(Part::MouthCavity).mesh), 1.0);
   // The cavity encloses the teeth vertically.
   float cy0 = 1, cy1 = -1, ty0 = 1, ty1 = -1;
   for (const auto& q : h.part(Part::MouthCavity).mesh.positions) cy0 = std::min(cy0, q.y), cy1 = std::max(cy1, q.y);
@@ -154,6 +200,65 @@ TEST(GenericHead, MouthCavityAndTeethSitBehindTheLips) {
     for (const auto& q : h.part(p).mesh.positions) ty0 = std::min(ty0, q.y), ty1 = std::max(ty1, q.y);
   EXPECT_LT(cy0, ty0);
   EXPECT_GT(cy1, ty1);
+}
+
+TEST(GenericHead, EyeSocketsAreBagsRoundTheBackOfTheBallsHiddenFromTheFront) {
+  const Head& h = testing::generic_head();
+  const render::Mesh& skin = h.part(Part::Skin).mesh;
+  for (auto [socket, ball, corner_a, corner_b] : {std::tuple{Part::LeftEyeSocket, Part::LeftEye, "3.7", "3.11"},
+                                                  std::tuple{Part::RightEyeSocket, Part::RightEye, "3.8", "3.12"}}) {
+    const render::Mesh& m = h.part(socket).mesh;
+    EXPECT_EQ(share_facing_inward(m), 1.0) << part_name(socket);
+    // Wider than the lid opening, corner to corner.
+    float x0 = 1, x1 = -1;
+    for (const auto& q : m.positions) x0 = std::min(x0, q.x), x1 = std::max(x1, q.x);
+    const float a = h.fdps.at(corner_a).position.x, b = h.fdps.at(corner_b).position.x;
+    EXPECT_LT(x0, std::min(a, b) - 0.002f) << part_name(socket);
+    EXPECT_GT(x1, std::max(a, b) + 0.002f) << part_name(socket);
+    // Seen from the front every vertex is behind the skin or the eyeball, or in the lid
+    // opening on the bag's near wall, which faces away and is culled: the socket never
+    // shows outside the opening.
+    render::Mesh in_front = skin;
+    const render::Mesh& eye = h.part(ball).mesh;
+    const uint32_t base = static_cast<uint32_t>(in_front.positions.size());
+    in_front.positions.insert(in_front.positions.end(), eye.positions.begin(), eye.positions.end());
+    for (uint32_t i : eye.indices) in_front.indices.push_back(base + i);
+    size_t through_opening = 0;
+    for (size_t v = 0; v < m.positions.size(); ++v) {
+      const glm::vec3 q = m.positions[v];
+      if (ray_meets(in_front, q, {0, 0, 1})) continue;
+      ++through_opening;
+      EXPECT_LT(m.normals[v].z, 0.0f) << part_name(socket) << " vertex at " << q.x << " " << q.y << " " << q.z;
+      EXPECT_LT(std::abs(q.x - 0.5f * (a + b)), 0.5f * std::abs(a - b)) << part_name(socket) << " vertex at " << q.x;
+    }
+    EXPECT_LT(through_opening, m.positions.size() / 4) << part_name(socket);
+  }
+}
+
+TEST(GenericHead, TheLidsHaveMarginsFromTheRimToInsideTheBall) {
+  const Head& h = testing::generic_head();
+  const render::Mesh& skin = h.part(Part::Skin).mesh;
+  // The openings' border edges (edges of one triangle) on the lids lie inside the balls:
+  // from any side the gap between lid and ball is closed.
+  std::map<std::pair<uint32_t, uint32_t>, int> uses;
+  for (size_t t = 0; t + 2 < skin.indices.size(); t += 3)
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t a = skin.indices[t + static_cast<size_t>(e)], b = skin.indices[t + static_cast<size_t>((e + 1) % 3)];
+      ++uses[{std::min(a, b), std::max(a, b)}];
+    }
+  const glm::vec3 centre[2] = {h.fdps.at("3.5").position, h.fdps.at("3.6").position};
+  size_t border = 0;
+  for (const auto& [ab, n] : uses) {
+    if (n != 1) continue;
+    for (uint32_t v : {ab.first, ab.second}) {
+      const glm::vec3 p = skin.positions[v];
+      if (std::abs(std::abs(p.x) - std::abs(centre[0].x)) > 0.02f || std::abs(p.y) > 0.015f || p.z < 0.04f) continue;
+      const glm::vec3 c = p.x > 0 ? centre[0] - glm::vec3(0, 0, 0.0122f) : centre[1] - glm::vec3(0, 0, 0.0122f);
+      EXPECT_LT(glm::distance(p, c), 0.0122f) << "border vertex " << v << " at " << p.x << " " << p.y << " " << p.z;
+      ++border;
+    }
+  }
+  EXPECT_GT(border, 40u);
 }
 
 TEST(GenericHead, HeadIsUnwrappedCylindricallyAboutY) {

@@ -4,10 +4,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
+#include <optional>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "faceover/render/renderer.h"
 #include "faceover/support/error.h"
@@ -328,6 +331,115 @@ TEST_P(DeformerTest, SkinNormalsOnlyAtChosenVerticesEqualTheFullOnesBitForBit) {
   some.only_skin_normals({});
   EXPECT_EQ(some.deform(pose).part(Part::Skin).mesh.normals, want.normals) << "an empty list lifts the restriction";
   EXPECT_THROW(some.only_skin_normals({static_cast<uint32_t>(n)}), Error);
+}
+
+// Pixels with alpha < 1 that the head encloses, inside the face (the convex hull of the
+// posed eye-rim, brow and lip FDPs, grown by 1.5 mm), in an unlit, non-antialiased render
+// of the posed head seen from (yaw, pitch) at 0.2 mm a pixel, drawn as the live layer
+// draws it: back faces culled but on the skin's triangles at the eye openings and the
+// mouth line (model::skin_seam_vertices), which are two-sided. Every part is drawn
+// unless `without` names one.
+int transparent_face_pixels(render::Renderer& r, const model::Head& posed, float yaw_rad, float pitch_rad,
+                            std::optional<Part> without = std::nullopt) {
+  static const std::vector<uint8_t> at_seam = model::skin_seam_vertices(testing::generic_head(), 0.005f);
+  std::vector<uint32_t> culled, seam;
+  const auto& tris = posed.part(Part::Skin).mesh.indices;
+  for (size_t t = 0; t + 2 < tris.size(); t += 3) {
+    auto& to = at_seam[tris[t]] || at_seam[tris[t + 1]] || at_seam[tris[t + 2]] ? seam : culled;
+    to.insert(to.end(), tris.begin() + static_cast<long>(t), tris.begin() + static_cast<long>(t) + 3);
+  }
+  std::vector<render::DrawItem> items;
+  for (const auto& hp : posed.parts) {
+    if (without == hp.part) continue;
+    render::DrawItem it;
+    it.mesh = &hp.mesh;
+    it.shading = render::Shading::Unlit;
+    it.cull_back_faces = true;
+    if (hp.part == Part::Skin) {
+      it.indices = &culled;
+      items.push_back(it);
+      it.indices = &seam;
+      it.cull_back_faces = false;
+    }
+    items.push_back(it);
+  }
+  const glm::vec3 target = (posed.fdps.at("3.5").position + posed.fdps.at("3.6").position + posed.fdps.at("8.1").position) / 3.0f;
+  const glm::vec3 towards(std::sin(yaw_rad) * std::cos(pitch_rad), std::sin(pitch_rad), std::cos(yaw_rad) * std::cos(pitch_rad));
+  constexpr float kWindow_m = 0.12f;
+  const auto cam = render::Camera::orthographic(target + 0.5f * towards, target, {0, 1, 0}, kWindow_m, kWindow_m, 0.1f, 1.0f);
+  const ImageRGBA img = r.render(items, cam);
+  std::vector<cv::Point2f> corners;
+  for (const char* id : {"3.7", "3.8", "3.9", "3.10", "3.11", "3.12", "3.13", "3.14", "4.1", "4.2", "4.5", "4.6", "8.1",
+                         "8.2", "8.3", "8.4", "2.2", "2.3"}) {
+    const glm::vec4 ndc = cam.projection * cam.view * glm::vec4(posed.fdps.at(id).position, 1.0f);
+    corners.emplace_back((ndc.x / ndc.w + 1) * 0.5f * static_cast<float>(img.width_px),
+                         (1 - ndc.y / ndc.w) * 0.5f * static_cast<float>(img.height_px));
+  }
+  std::vector<cv::Point2f> hull_f;
+  cv::convexHull(corners, hull_f);
+  std::vector<cv::Point> hull;
+  for (const auto& q : hull_f) hull.emplace_back(cvRound(q.x), cvRound(q.y));
+  cv::Mat face(img.height_px, img.width_px, CV_8U, cv::Scalar(0));
+  cv::fillConvexPoly(face, hull, cv::Scalar(255));
+  const int grow_px = static_cast<int>(std::ceil(0.0015f / kWindow_m * static_cast<float>(img.width_px)));
+  cv::dilate(face, face, cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * grow_px + 1, 2 * grow_px + 1}));
+  // Only what the head encloses: transparent pixels joined to the image's border are
+  // the background round the head (at 30 degrees the far eye's outer corner is near the
+  // outline).
+  cv::Mat clear(img.height_px, img.width_px, CV_8U, cv::Scalar(0));
+  for (int y = 0; y < img.height_px; ++y)
+    for (int x = 0; x < img.width_px; ++x) clear.at<uint8_t>(y, x) = img.at(x, y)[3] < 1.0f ? 255 : 0;
+  cv::Mat label, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(clear, label, stats, centroids, 4);
+  std::vector<uint8_t> enclosed(static_cast<size_t>(n), 0);
+  for (int k = 1; k < n; ++k) {
+    const int x0 = stats.at<int>(k, cv::CC_STAT_LEFT), y0 = stats.at<int>(k, cv::CC_STAT_TOP);
+    enclosed[static_cast<size_t>(k)] = x0 > 0 && y0 > 0 && x0 + stats.at<int>(k, cv::CC_STAT_WIDTH) < img.width_px &&
+                                       y0 + stats.at<int>(k, cv::CC_STAT_HEIGHT) < img.height_px;
+  }
+  int transparent = 0;
+  for (int y = 0; y < img.height_px; ++y)
+    for (int x = 0; x < img.width_px; ++x)
+      if (face.at<uint8_t>(y, x) && enclosed[static_cast<size_t>(label.at<int>(y, x))]) ++transparent;
+  return transparent;
+}
+
+// Nothing tears at the lips or eyelids (issue 11): from 30 degrees off the front in any
+// direction, with the jaw open or shut, the lip corners pulled, the lids half shut or
+// wide, every pixel of the face is drawn. The lids are single sheets with an opening
+// wider than the eyeball and the lips have no inner surface: the lid margins, the eye
+// sockets and the mouth cavity close them (docs/modelling.md "Behind the openings").
+TEST_P(DeformerTest, FromAnyViewAndExpressionTheFaceHasNoHoleAtTheLipsOrEyelids) {
+  Deformer d = make();
+  render::Renderer r(600, 600);
+  const auto& fapu = d.fapu();
+  anim::FapFileFrame smile;
+  for (auto [n, v] : {std::pair{3, 200.0}, {6, 150.0}, {7, 150.0}, {12, 200.0}, {13, 200.0}}) {
+    smile.mask.set(static_cast<size_t>(n - 1));
+    smile.value[static_cast<size_t>(n - 1)] = v;
+  }
+  const std::pair<const char*, FacePose> poses[] = {{"neutral", FacePose{}},
+                                                    {"jaw open", open_jaw(fapu, 600)},
+                                                    {"smile", pose_from_faps(smile, fapu)},
+                                                    {"lids half shut", lids(fapu, 512, 0)},
+                                                    {"lids wide", lids(fapu, -150, -75)}};
+  const float deg = std::numbers::pi_v<float> / 180.0f;
+  for (const auto& [name, pose] : poses) {
+    const model::Head& posed = d.deform(pose);
+    // Views 0, 15 and 30 degrees off the front, every 45 degrees round it.
+    for (float off : {0.0f, 15.0f, 30.0f})
+      for (int k = 0; k < (off > 0 ? 8 : 1); ++k) {
+        const float round = 45.0f * deg * static_cast<float>(k);
+        const glm::vec3 towards(std::sin(off * deg) * std::cos(round), std::sin(off * deg) * std::sin(round), std::cos(off * deg));
+        const float yaw = std::atan2(towards.x, towards.z), pitch = std::asin(towards.y);
+        EXPECT_EQ(transparent_face_pixels(r, posed, yaw, pitch), 0)
+            << name << ", seen from yaw " << yaw / deg << " deg, pitch " << pitch / deg << " deg";
+      }
+  }
+  // The check can fail: without its socket a half-shut eye's corners show what is
+  // behind the head, and without the cavity an open mouth seen from below does.
+  EXPECT_GT(transparent_face_pixels(r, d.deform(lids(fapu, 512, 0)), 0, 0, Part::LeftEyeSocket), 0);
+  EXPECT_GT(transparent_face_pixels(r, d.deform(open_jaw(fapu, 600)), 0, -30 * deg, Part::MouthCavity), 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, DeformerTest, ::testing::Values(WeightMethod::Barycentric, WeightMethod::Smooth),

@@ -11,8 +11,8 @@
 // and neck are unwrapped cylindrically about y: u = 0.5 + atan2(x, z) / 2pi (the back
 // seam at u = 0 and 1, the face at u = 0.5), v = kHeadV0 + (kHeadV1 - kHeadV0) *
 // (y - y_min) / (y_max - y_min) (in the cranium's dome the axis follows the crown back
-// by up to 12 mm, so that every ring encloses it). The ears, eyes, teeth, tongue and
-// mouth cavity, which would overlap
+// by up to 12 mm, so that every ring encloses it). The ears, eyes, teeth, tongue, mouth
+// cavity and eye sockets, which would overlap
 // the head in a cylindrical unwrap, have their own islands above v = kHeadV1.
 //
 // Threading: plain values. Errors: faceover::Error.
@@ -42,8 +42,16 @@ enum class Part : uint32_t {
   LowerTeeth = 5,
   Tongue = 6,
   MouthCavity = 7, ///< a dark closed bag behind the lips, seen when the mouth opens
+  /// The tissue behind the face's left lid opening (conjunctiva), seen in the eye's
+  /// corners where the opening is wider than the eyeball: a flat bag wholly behind the
+  /// ball's equator, so the ball hides it everywhere else. Moves with the eyeball's
+  /// centre, never turns with the gaze. Optional: a package written before it existed
+  /// has none (its eye corners then show what is behind the head).
+  LeftEyeSocket = 8,
+  RightEyeSocket = 9,
 };
-/// "skin", "left_eye", "right_eye", "upper_teeth", "lower_teeth", "tongue", "mouth_cavity".
+/// "skin", "left_eye", "right_eye", "upper_teeth", "lower_teeth", "tongue", "mouth_cavity",
+/// "left_eye_socket", "right_eye_socket".
 const char* part_name(Part part);
 /// The inverse of part_name; throws faceover::Error naming `name` if unknown.
 Part part_from_name(const std::string& name);
@@ -101,8 +109,12 @@ struct Head {
   /// package written before the labels existed).
   std::vector<SkinRegion> skin_regions;
 
+  /// Throws faceover::Error naming the part if the head has none.
   [[nodiscard]] const HeadPart& part(Part p) const;
   [[nodiscard]] HeadPart& part(Part p);
+  /// The part, or nullptr: for the optional parts (the eye sockets).
+  [[nodiscard]] const HeadPart* find_part(Part p) const;
+  [[nodiscard]] HeadPart* find_part(Part p);
   /// Recomputes the FDP positions from their vertices (after moving vertices).
   void refresh_fdp_positions();
   /// Throws faceover::Error naming `what` and the part/FDP at fault if a mesh is
@@ -110,6 +122,16 @@ struct Head {
   /// skin regions do not match the skin's vertex count.
   void validate(const std::string& what) const;
 };
+
+/// The skin vertices next to the face's open seams: within `reach_m` (rest pose) of a
+/// vertex on an edge of the eye openings or the open mouth line (a boundary edge of the
+/// skin with a lid or lip vertex; the neck's cut edge is not one). Through the seams a
+/// steep view sees the inner side of the lids and lips, which a single-sheet skin does
+/// not have: a renderer that culls back faces draws the triangles touching these
+/// vertices two-sided (the plugin's live layer). One flag per skin vertex; all 0 for a
+/// head without skin region labels. Throws faceover::Error if the head has no skin or
+/// `reach_m` is negative or not finite.
+std::vector<uint8_t> skin_seam_vertices(const Head& head, float reach_m);
 
 /// Area-weighted vertex normals; vertices at the same position (seams) share theirs
 /// unless `weld` is false.

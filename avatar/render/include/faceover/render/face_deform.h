@@ -54,7 +54,7 @@ enum class DeformKind : uint32_t {
   JawBlend = 3,   ///< p0 blended onto the jaw by `jaw_follow` (the cavity's floor), then the head
   LeftEye = 4,    ///< turned about its centre by DeformState::eye_turn[0], then the head
   RightEye = 5,   ///< the same with eye_turn[1]
-  Skull = 6,      ///< the head rotation only (upper teeth)
+  Skull = 6,      ///< the head rotation only (upper teeth, eye sockets)
 };
 
 /// Static per-vertex data (every vector empty or one per neutral position; for kinds
