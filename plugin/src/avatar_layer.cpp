@@ -36,11 +36,6 @@ double since_us(std::chrono::steady_clock::time_point t0) {
 // looks as the 25 % mesh did.
 constexpr float kLiveTriangleFraction = 0.12f;
 constexpr float kLiveMaxError_m = 0.00025f;
-// How far from the eye rims and the mouth line the skin is drawn two-sided: the lids
-// follow the ball 1.2 mm off it, so a ray that passes under a rim from 30 degrees off
-// the front meets the lid's inner side within a few mm (FromAnyViewAndExpression... in
-// deformer_test, and AvatarLayer.NoHoleInTheFace...).
-constexpr float kSeamReach_m = 0.005f;
 
 // The embedded generic head's texture is painted in the default config's scene-linear
 // space (docs/modelling.md).
@@ -101,32 +96,22 @@ std::shared_ptr<AvatarAsset> make_asset(std::string name, model::Head head, pupp
     config.processor(texture_space, working).apply(t.pixels.data(), t.width_px, t.height_px, 4);
   }
   asset->geometry = measure_head(asset->head);
-  const std::vector<uint8_t> at_seam = model::skin_seam_vertices(asset->head, kSeamReach_m);
   for (const model::HeadPart& part : asset->head.parts) {
     render::SimplifyResult simple = render::simplify(part.mesh, kLiveTriangleFraction, kLiveMaxError_m, asset->name);
     asset->live_error_m = std::max(asset->live_error_m, simple.error);
     AvatarAsset::LivePart live;
-    // Each triangle onto the live vertices of the mesh it is drawn in, numbered in
-    // first-use order.
-    std::vector<uint32_t> live_index(part.mesh.positions.size(), UINT32_MAX), seam_index = live_index;
-    auto add = [](uint32_t v, std::vector<uint32_t>& index, std::vector<uint32_t>& dense, render::Mesh& m) {
-      if (index[v] == UINT32_MAX) {
-        index[v] = static_cast<uint32_t>(dense.size());
-        dense.push_back(v);
+    std::vector<uint32_t> live_index(part.mesh.positions.size(), UINT32_MAX);
+    live.mesh.indices.reserve(simple.indices.size());
+    for (uint32_t v : simple.indices) {
+      if (live_index[v] == UINT32_MAX) {
+        live_index[v] = static_cast<uint32_t>(live.dense_vertex.size());
+        live.dense_vertex.push_back(v);
       }
-      m.indices.push_back(index[v]);
-    };
-    const bool skin = part.part == model::Part::Skin;
-    for (size_t t = 0; t + 2 < simple.indices.size(); t += 3) {
-      const uint32_t* tri = &simple.indices[t];
-      const bool seam = skin && (at_seam[tri[0]] || at_seam[tri[1]] || at_seam[tri[2]]);
-      for (int c = 0; c < 3; ++c)
-        seam ? add(tri[c], seam_index, live.seam_dense_vertex, live.seam) : add(tri[c], live_index, live.dense_vertex, live.mesh);
+      live.mesh.indices.push_back(live_index[v]);
     }
     gather(part.mesh, live.dense_vertex, live.mesh, true);
-    gather(part.mesh, live.seam_dense_vertex, live.seam, true);
     asset->triangles += part.mesh.indices.size() / 3;
-    asset->live_triangles += (live.mesh.indices.size() + live.seam.indices.size()) / 3;
+    asset->live_triangles += live.mesh.indices.size() / 3;
     asset->live.push_back(std::move(live));
   }
   return asset;
@@ -155,7 +140,7 @@ struct AvatarLayer::State {
   std::unique_ptr<puppet::Deformer> deformer;  // poses the asset's head in place each tick
   std::unique_ptr<render::Renderer> renderer;
   std::unique_ptr<model::AvatarView> view;
-  std::vector<render::Mesh> live, live_seam;  // the asset's live meshes, posed each tick
+  std::vector<render::Mesh> live;  // the asset's live meshes, posed each tick
   cv::Size target;
   int supersample = 0;
   render::Antialiasing method = render::Antialiasing::Silhouette;
@@ -167,17 +152,9 @@ struct AvatarLayer::State {
     deformer = std::make_unique<puppet::Deformer>(asset->head, asset->weights);
     // Only the skin's live vertices' normals are drawn (live[k] is head.parts[k]'s).
     for (size_t k = 0; k < asset->live.size(); ++k)
-      if (asset->head.parts[k].part == model::Part::Skin) {
-        std::vector<uint32_t> drawn = asset->live[k].dense_vertex;
-        drawn.insert(drawn.end(), asset->live[k].seam_dense_vertex.begin(), asset->live[k].seam_dense_vertex.end());
-        deformer->only_skin_normals(drawn);
-      }
+      if (asset->head.parts[k].part == model::Part::Skin) deformer->only_skin_normals(asset->live[k].dense_vertex);
     live.clear();
-    live_seam.clear();
-    for (const AvatarAsset::LivePart& part : asset->live) {
-      live.push_back(part.mesh);
-      live_seam.push_back(part.seam);
-    }
+    for (const AvatarAsset::LivePart& part : asset->live) live.push_back(part.mesh);
   }
 
   // GL objects die on the thread whose context owns them.
@@ -240,9 +217,6 @@ struct AvatarLayer::State {
     for (size_t k = 0; k < live.size(); ++k) {
       gather(posed.parts[k].mesh, asset->live[k].dense_vertex, live[k], false);
       meshes.push_back(&live[k]);
-      if (live_seam[k].indices.empty()) continue;
-      gather(posed.parts[k].mesh, asset->live[k].seam_dense_vertex, live_seam[k], false);
-      meshes.push_back(&live_seam[k]);
     }
     const cv::Rect covered = covered_rect(meshes, framing, model, this->frame, 2);
     tile.times.render_us = 0;
@@ -261,13 +235,6 @@ struct AvatarLayer::State {
       items[k].cull_back_faces = settings.cull_back_faces;
       items[k].blend = render::Blend::Opaque;  // skin, eyes and teeth are opaque
       if (k < live.size()) items[k].mesh = &live[k];
-    }
-    for (size_t k = 0; k < live_seam.size() && k < items.size(); ++k) {
-      if (live_seam[k].indices.empty()) continue;
-      render::DrawItem seam = items[k];
-      seam.mesh = &live_seam[k];
-      seam.cull_back_faces = false;
-      items.push_back(seam);
     }
     tile.context_draws_before = draws;
     tile.image = renderer->render_pixels(items, camera, glm::vec4(0.0f), light);

@@ -42,15 +42,9 @@ struct AvatarAsset {
   /// posed positions and normals of those vertices are gathered into a copy, so the
   /// upload, the covered rectangle and the coverage read the ~5,600 vertices drawn, not
   /// the dense 36,000 (generic head).
-  /// The skin's live triangles next to the eye openings and the mouth line
-  /// (model::skin_seam_vertices, kSeamReach_m) are apart in `seam`, over their own
-  /// vertices, drawn two-sided: a steep view sees the inner side of the lids and lips
-  /// through the openings, and culled it would show what is behind the head.
   struct LivePart {
     render::Mesh mesh;
     std::vector<uint32_t> dense_vertex;
-    render::Mesh seam;                       ///< empty but for the skin
-    std::vector<uint32_t> seam_dense_vertex;
   };
   std::vector<LivePart> live;
   size_t triangles = 0, live_triangles = 0;  ///< dense and drawn, all parts

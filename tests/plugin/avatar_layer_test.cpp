@@ -17,7 +17,6 @@
 #include <thread>
 
 #include "faceover/anim/fap_frame.h"
-#include "faceover/model/head.h"
 #include <opencv2/imgproc.hpp>
 
 using namespace faceover::plugin;
@@ -167,36 +166,11 @@ TEST(AvatarLayer, TheLiveMeshStaysWithinHalfAPixelOfTheDefaultHeadAt1080p) {
 }
 
 
-TEST(AvatarLayer, TheSkinAtTheEyeOpeningsAndTheMouthLineIsDrawnTwoSidedTheRestCulled) {
-  // A steep view sees the inner side of the lids and lips through the openings: the live
-  // skin's triangles touching model::skin_seam_vertices are apart (drawn without
-  // culling), over their own copies of the vertices; the rest are culled as before.
-  const auto asset = load_avatar("", kConfig, "", "");
-  ASSERT_EQ(asset->head.parts[0].part, faceover::model::Part::Skin);
-  const AvatarAsset::LivePart& skin = asset->live[0];
-  const std::vector<uint8_t> at_seam = faceover::model::skin_seam_vertices(asset->head, 0.005f);
-  ASSERT_FALSE(skin.seam.indices.empty());
-  EXPECT_LT(skin.seam.indices.size(), skin.mesh.indices.size() / 10) << "a few triangles";
-  auto touches = [&](const faceover::render::Mesh& m, const std::vector<uint32_t>& dense, size_t t) {
-    return at_seam[dense[m.indices[t]]] || at_seam[dense[m.indices[t + 1]]] || at_seam[dense[m.indices[t + 2]]];
-  };
-  for (size_t t = 0; t + 2 < skin.seam.indices.size(); t += 3) ASSERT_TRUE(touches(skin.seam, skin.seam_dense_vertex, t));
-  for (size_t t = 0; t + 2 < skin.mesh.indices.size(); t += 3) ASSERT_FALSE(touches(skin.mesh, skin.dense_vertex, t));
-  // The copies are the dense skin's vertices, with its uvs.
-  const auto& dense = asset->head.parts[0].mesh;
-  ASSERT_EQ(skin.seam.positions.size(), skin.seam_dense_vertex.size());
-  for (size_t i = 0; i < skin.seam_dense_vertex.size(); ++i) {
-    ASSERT_EQ(skin.seam.positions[i], dense.positions[skin.seam_dense_vertex[i]]);
-    ASSERT_EQ(skin.seam.uvs[i], dense.uvs[skin.seam_dense_vertex[i]]);
-  }
-  for (size_t k = 1; k < asset->live.size(); ++k) EXPECT_TRUE(asset->live[k].seam.indices.empty()) << "only the skin";
-}
-
 TEST(AvatarLayer, TheLiveHeadHasNoHoleInTheFaceTurnedOrTiltedUpTo30Degrees) {
   // Nothing tears at the lids (issue 11): the rest pose turned and tilted by the
-  // placement's extra rotation, drawn by the live layer (simplified, culled, the seams
-  // two-sided). No pixel the head encloses is transparent in the middle of the head's
-  // box (the ears, at its sides, stand off the head with background between).
+  // placement's extra rotation, drawn by the live layer (simplified, back faces culled).
+  // No pixel the head encloses is transparent in the middle of the head's box (the
+  // ears, at its sides, stand off the head with background between).
   Settings s = test_settings();
   s.head_height = 0.9;  // a close-up in 1080p: about 7 pixels a centimetre
   AvatarLayer layer(nullptr, kConfig, "", FrameFormat{1920, 1080, 1.0}, s, WarmUpWait::Always);

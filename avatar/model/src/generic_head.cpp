@@ -58,16 +58,18 @@ Head generate_generic_head(const GenericHeadOptions& options) {
   head.parts.push_back({Part::Tongue, make_ellipsoid({0.0f, kMouthY - 0.0085f, teeth_z - 0.027f}, {0.019f, 0.0055f, 0.026f}, {0.76f, 0.82f})});
   // The mouth cavity is a bag seen from inside (docs/modelling.md "Behind the
   // openings"): its near wall is culled, so the teeth and tongue show against its far
-  // wall, and every ray between the lips ends on it. Square in front view, so it stays
-  // tall out to the corners, and centred near the mouth line, so a view from below
-  // through the closed lips still ends on it.
+  // wall, and every ray between the lips ends on it. Squarish in front view, so it stays
+  // tall out to its sides, wider than the mouth, so a pulled corner seen from the side
+  // still ends on it, and centred a little above the mouth line, so a view from below
+  // through the lips does; inside the cheeks all round (GenericHead.MouthCavity...).
   head.parts.push_back({Part::MouthCavity, make_ellipsoid({0.0f, kMouthY + 0.003f, teeth_z - 0.021f}, {0.044f, 0.020f, 0.024f},
                                                           {0.84f, 0.82f}, 3.0f, Facing::Inward)});
-  // Behind each lid opening, which is wider than the ball (kEyeA > kEyeR), a socket:
-  // a bag seen from inside round the back of the ball, reaching kSocketMargin beyond
-  // the opening's corners and over the ball's top and bottom, so a ray past the ball
-  // (at the corners, or under the lids from below or above) ends on its far wall; its
-  // front stays inside the ball and under the lids' clearance.
+  // Behind each lid opening, which is wider than the ball (kEyeA > kEyeR), a socket: a
+  // bag seen from inside round the back of the ball, wider than the opening corner to
+  // corner and taller than the ball, so a ray past the ball (at the corners of a
+  // half-shut lid) ends on its far wall. Its front stays inside the ball or behind the
+  // skin everywhere (GenericHead.EyeSocketsAreBags...): a bag poking through the skin
+  // would show its inside at a grazing view. docs/modelling.md "Behind the openings".
   const glm::vec3 socket_radii(0.0165f, 0.016f, 0.011f);
   const float socket_z = eye_z - 0.006f;
   head.parts.push_back({Part::LeftEyeSocket, make_ellipsoid({kEyeX, kEyeY, socket_z}, socket_radii, {0.76f, 0.90f}, 2.0f, Facing::Inward)});

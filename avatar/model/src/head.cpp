@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -109,40 +108,6 @@ void Head::validate(const std::string& what) const {
   if (!skin_regions.empty() && skin_regions.size() != parts.front().mesh.positions.size())
     throw Error(what + ": " + std::to_string(skin_regions.size()) + " skin region labels for " +
                 std::to_string(parts.front().mesh.positions.size()) + " skin vertices");
-}
-
-std::vector<uint8_t> skin_seam_vertices(const Head& head, float reach_m) {
-  if (!(reach_m >= 0.0f) || !std::isfinite(reach_m)) throw Error("skin seam vertices: reach must be a finite distance >= 0");
-  const render::Mesh& skin = head.part(Part::Skin).mesh;
-  std::vector<uint8_t> near(skin.positions.size(), 0);
-  if (head.skin_regions.size() != skin.positions.size()) return near;
-  // Boundary edges: used by one triangle (the lower lip's copies of the mouth line
-  // are other vertices, so both lips' edges along it are boundary edges).
-  std::map<std::pair<uint32_t, uint32_t>, int> uses;
-  for (size_t t = 0; t + 2 < skin.indices.size(); t += 3)
-    for (int e = 0; e < 3; ++e) {
-      uint32_t a = skin.indices[t + static_cast<size_t>(e)], b = skin.indices[t + static_cast<size_t>((e + 1) % 3)];
-      ++uses[{std::min(a, b), std::max(a, b)}];
-    }
-  auto at_seam = [&](uint32_t v) { return head.skin_regions[v] != SkinRegion::Face; };
-  std::vector<glm::vec3> edge;
-  std::vector<uint8_t> on_edge(skin.positions.size(), 0);
-  for (const auto& [ab, n] : uses)
-    if (n == 1 && (at_seam(ab.first) || at_seam(ab.second)))
-      for (uint32_t v : {ab.first, ab.second})
-        if (!on_edge[v]) on_edge[v] = 1, edge.push_back(skin.positions[v]);
-  const float reach2 = reach_m * reach_m;
-  cv::parallel_for_(cv::Range(0, static_cast<int>(skin.positions.size())), [&](const cv::Range& r) {
-    for (int v = r.start; v < r.end; ++v)
-      for (const glm::vec3& q : edge) {
-        const glm::vec3 d = skin.positions[v] - q;
-        if (glm::dot(d, d) <= reach2) {
-          near[v] = 1;
-          break;
-        }
-      }
-  });
-  return near;
 }
 
 std::vector<std::vector<uint32_t>> texture_seam_groups(const render::Mesh& mesh) {

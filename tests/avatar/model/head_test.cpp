@@ -87,44 +87,6 @@ TEST(Head, VertexNormalsEqualTheSerialSumOnAnyThreadCountAndRefuseAnotherMesh) {
   EXPECT_THROW(VertexNormals(wrong, true), Error);
 }
 
-TEST(Head, SkinSeamVerticesAreThoseNearTheEyeOpeningsAndTheMouthLineOnly) {
-  const Head& h = testing::generic_head();
-  const auto& skin = h.part(Part::Skin).mesh.positions;
-  const std::vector<uint8_t> near = skin_seam_vertices(h, 0.005f);
-  ASSERT_EQ(near.size(), skin.size());
-  // Every flagged vertex is within 5 mm of a lid or lip FDP's opening: the eye rims
-  // (3.7-3.14 span them) and the mouth line (2.2-2.9, 8.3/8.4); none at the neck's cut.
-  const glm::vec3 left_eye = h.fdps.at("3.5").position, right_eye = h.fdps.at("3.6").position;
-  const glm::vec3 mouth = 0.5f * (h.fdps.at("8.3").position + h.fdps.at("8.4").position);
-  const float mouth_half_w = 0.5f * glm::distance(h.fdps.at("8.3").position, h.fdps.at("8.4").position);
-  size_t flagged = 0, at_eyes = 0, at_mouth = 0;
-  for (size_t v = 0; v < skin.size(); ++v) {
-    if (!near[v]) continue;
-    ++flagged;
-    const glm::vec3 p = skin[v];
-    const bool eye = std::min(glm::distance(p, left_eye), glm::distance(p, right_eye)) < 0.0135f + 0.005f + 0.002f;
-    const bool lips = std::abs(p.y - mouth.y) < 0.005f + 0.006f && std::abs(p.x) < mouth_half_w + 0.005f + 0.001f;
-    EXPECT_TRUE(eye || lips) << "vertex " << v << " at " << p.x << " " << p.y << " " << p.z;
-    at_eyes += eye;
-    at_mouth += lips;
-  }
-  EXPECT_GT(at_eyes, 100u);
-  EXPECT_GT(at_mouth, 100u);
-  // A longer reach flags more; none is none.
-  size_t more = 0, none = 0;
-  for (uint8_t f : skin_seam_vertices(h, 0.010f)) more += f;
-  for (uint8_t f : skin_seam_vertices(h, 0.0f)) none += f;
-  EXPECT_GT(more, flagged);
-  EXPECT_GT(none, 0u) << "reach 0 still flags the seams' own vertices";
-  EXPECT_LT(none, flagged);
-  // A head without region labels has no known seams; a bad reach is refused.
-  Head unlabelled = h;
-  unlabelled.skin_regions.clear();
-  for (uint8_t f : skin_seam_vertices(unlabelled, 0.005f)) ASSERT_EQ(f, 0);
-  EXPECT_THROW((void)skin_seam_vertices(h, -0.001f), Error);
-  EXPECT_THROW((void)skin_seam_vertices(h, std::nanf("")), Error);
-}
-
 TEST(Head, ValidateNamesTheFdpThatPointsNowhere) {
   Head h = testing::generic_head();
   h.fdps["3.7"].vertex = 99999999;

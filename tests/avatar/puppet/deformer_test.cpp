@@ -335,19 +335,10 @@ TEST_P(DeformerTest, SkinNormalsOnlyAtChosenVerticesEqualTheFullOnesBitForBit) {
 
 // Pixels with alpha < 1 that the head encloses, inside the face (the convex hull of the
 // posed eye-rim, brow and lip FDPs, grown by 1.5 mm), in an unlit, non-antialiased render
-// of the posed head seen from (yaw, pitch) at 0.2 mm a pixel, drawn as the live layer
-// draws it: back faces culled but on the skin's triangles at the eye openings and the
-// mouth line (model::skin_seam_vertices), which are two-sided. Every part is drawn
-// unless `without` names one.
+// of the posed head seen from (yaw, pitch) at 0.2 mm a pixel, back faces culled as the
+// live layer culls them. Every part is drawn unless `without` names one.
 int transparent_face_pixels(render::Renderer& r, const model::Head& posed, float yaw_rad, float pitch_rad,
                             std::optional<Part> without = std::nullopt) {
-  static const std::vector<uint8_t> at_seam = model::skin_seam_vertices(testing::generic_head(), 0.005f);
-  std::vector<uint32_t> culled, seam;
-  const auto& tris = posed.part(Part::Skin).mesh.indices;
-  for (size_t t = 0; t + 2 < tris.size(); t += 3) {
-    auto& to = at_seam[tris[t]] || at_seam[tris[t + 1]] || at_seam[tris[t + 2]] ? seam : culled;
-    to.insert(to.end(), tris.begin() + static_cast<long>(t), tris.begin() + static_cast<long>(t) + 3);
-  }
   std::vector<render::DrawItem> items;
   for (const auto& hp : posed.parts) {
     if (without == hp.part) continue;
@@ -355,12 +346,6 @@ int transparent_face_pixels(render::Renderer& r, const model::Head& posed, float
     it.mesh = &hp.mesh;
     it.shading = render::Shading::Unlit;
     it.cull_back_faces = true;
-    if (hp.part == Part::Skin) {
-      it.indices = &culled;
-      items.push_back(it);
-      it.indices = &seam;
-      it.cull_back_faces = false;
-    }
     items.push_back(it);
   }
   const glm::vec3 target = (posed.fdps.at("3.5").position + posed.fdps.at("3.6").position + posed.fdps.at("8.1").position) / 3.0f;

@@ -42,11 +42,11 @@ enum class Part : uint32_t {
   LowerTeeth = 5,
   Tongue = 6,
   MouthCavity = 7, ///< a dark closed bag behind the lips, seen when the mouth opens
-  /// The tissue behind the face's left lid opening (conjunctiva), seen in the eye's
-  /// corners where the opening is wider than the eyeball: a flat bag wholly behind the
-  /// ball's equator, so the ball hides it everywhere else. Moves with the eyeball's
-  /// centre, never turns with the gaze. Optional: a package written before it existed
-  /// has none (its eye corners then show what is behind the head).
+  /// The tissue behind the face's left lid opening (conjunctiva), seen past the ball at
+  /// the corners of a half-shut lid: a bag round the back of the ball with its faces
+  /// turned inward, so its near wall is culled and hides nothing. Moves with the
+  /// eyeball's centre, never turns with the gaze. Optional: a package written before it
+  /// existed has none (there those views show what is behind the head).
   LeftEyeSocket = 8,
   RightEyeSocket = 9,
 };
@@ -122,16 +122,6 @@ struct Head {
   /// skin regions do not match the skin's vertex count.
   void validate(const std::string& what) const;
 };
-
-/// The skin vertices next to the face's open seams: within `reach_m` (rest pose) of a
-/// vertex on an edge of the eye openings or the open mouth line (a boundary edge of the
-/// skin with a lid or lip vertex; the neck's cut edge is not one). Through the seams a
-/// steep view sees the inner side of the lids and lips, which a single-sheet skin does
-/// not have: a renderer that culls back faces draws the triangles touching these
-/// vertices two-sided (the plugin's live layer). One flag per skin vertex; all 0 for a
-/// head without skin region labels. Throws faceover::Error if the head has no skin or
-/// `reach_m` is negative or not finite.
-std::vector<uint8_t> skin_seam_vertices(const Head& head, float reach_m);
 
 /// Area-weighted vertex normals; vertices at the same position (seams) share theirs
 /// unless `weld` is false.
