@@ -121,6 +121,28 @@ ReferenceFrame measure(const Landmarks& l, cv::Size frame_size) {
     const Angles a = rotation_to_angles(r);
     out.yaw_rad = a.yaw_rad;
     out.pitch_rad = a.pitch_rad;
+    // The same face without the chin (ReferenceFrame::pitch_no_chin_rad). Five points are
+    // too few for solvePnP's DLT start, so it iterates from the six-point pose.
+    std::vector<cv::Point3d> model5;
+    std::vector<cv::Point2d> image5;
+    for (std::size_t i = 0; i < model.size(); ++i) {
+      if (generic_face()[i].landmark == 8) continue;
+      model5.push_back(model[i]);
+      image5.push_back(image[i]);
+    }
+    cv::Vec3d rvec5 = rvec, tvec5 = tvec;
+    try {
+      out.pose_no_chin_valid = cv::solvePnP(model5, image5, assumed_camera(frame_size), cv::noArray(), rvec5, tvec5,
+                                            true, cv::SOLVEPNP_ITERATIVE) &&
+                               tvec5[2] > 0;
+    } catch (const cv::Exception&) {
+      out.pose_no_chin_valid = false;
+    }
+    if (out.pose_no_chin_valid) {
+      cv::Matx33d r5;
+      cv::Rodrigues(rvec5, r5);
+      out.pitch_no_chin_rad = rotation_to_angles(r5).pitch_rad;
+    }
   } else {
     out.pose_valid = false;
   }
@@ -290,6 +312,7 @@ ClipScore score_clip(const std::vector<TrackerRow>& tracker, const std::vector<R
   std::map<int, std::vector<const ReferenceRow*>> by_frame;
   for (const auto& r : reference) by_frame[r.frame].push_back(&r);
   std::vector<double> eye_err, roll_err, yaw_t, yaw_r, pitch_t, pitch_r, mouth_t, mouth_r, all_yaw, all_pitch;
+  std::vector<double> pitch5_t, pitch5_r, all_pitch5;  // against the reference's pitch without the chin
   int within = 0;
   // The wrinkle AUs need the clip's median face first: keep each reference frame's face and
   // the tracker's states (all 0 where it was not on that face).
@@ -317,6 +340,7 @@ ClipScore score_clip(const std::vector<TrackerRow>& tracker, const std::vector<R
       all_yaw.push_back(ref->yaw_rad * kDeg);
       all_pitch.push_back(ref->pitch_rad * kDeg);
     }
+    if (ref->pose_no_chin_valid) all_pitch5.push_back(ref->pitch_no_chin_rad * kDeg);
     const bool on_face = t.found && best <= kOnFaceEs;
     au_frames.push_back({*ref, on_face ? t : TrackerRow{}});
     if (!on_face) {
@@ -337,6 +361,10 @@ ClipScore score_clip(const std::vector<TrackerRow>& tracker, const std::vector<R
       yaw_r.push_back(ref->yaw_rad * kDeg);
       pitch_t.push_back(t.pitch_deg);
       pitch_r.push_back(ref->pitch_rad * kDeg);
+    }
+    if (ref->pose_no_chin_valid) {
+      pitch5_t.push_back(t.pitch_deg);
+      pitch5_r.push_back(ref->pitch_no_chin_rad * kDeg);
     }
     mouth_t.push_back(t.mouth_height);
     mouth_r.push_back(ref->lip_gap);
@@ -387,6 +415,9 @@ ClipScore score_clip(const std::vector<TrackerRow>& tracker, const std::vector<R
   s.pitch_gain = slope(pitch_r, pitch_t);
   s.yaw_range_deg = 0.5 * (percentile(all_yaw, 95) - percentile(all_yaw, 5));
   s.pitch_range_deg = 0.5 * (percentile(all_pitch, 95) - percentile(all_pitch, 5));
+  s.pitch_no_chin_r = pearson(pitch5_t, pitch5_r);
+  s.pitch_no_chin_gain = slope(pitch5_r, pitch5_t);
+  s.pitch_no_chin_range_deg = 0.5 * (percentile(all_pitch5, 95) - percentile(all_pitch5, 5));
   return s;
 }
 

@@ -98,6 +98,54 @@ TEST(ReferenceMeasures, SolvePnPRecoversTheYawAndPitchOfAProjectedGenericFace) {
   }
 }
 
+// The generic face turned by (yaw, pitch) and projected, on a face() whose eye centres sit
+// near the projected eyes. `chin_pitch_deg` poses the chin's landmark alone: a silhouette
+// point that does not follow the head (the outline's lowest point sliding along the jaw).
+Landmarks posed_generic_face(double yaw_deg, double pitch_deg, cv::Size size, double chin_pitch_deg) {
+  const auto project = [&](double pitch) {
+    const double y = -yaw_deg * kDeg, p = pitch * kDeg;  // yaw +: R_y(−yaw); pitch +: R_x(+pitch)
+    const cv::Matx33d ry(std::cos(y), 0, std::sin(y), 0, 1, 0, -std::sin(y), 0, std::cos(y));
+    const cv::Matx33d rx(1, 0, 0, 0, std::cos(p), -std::sin(p), 0, std::sin(p), std::cos(p));
+    cv::Vec3d rvec;
+    cv::Rodrigues(cv::Mat(ry * rx), rvec);
+    std::vector<cv::Point3d> model;
+    for (const auto& g : generic_face()) model.push_back(g.position);
+    std::vector<cv::Point2d> img;
+    cv::projectPoints(model, rvec, cv::Vec3d(40, -20, 3000), assumed_camera(size), cv::noArray(), img);
+    return img;
+  };
+  const std::vector<cv::Point2d> img = project(pitch_deg), chin = project(chin_pitch_deg);
+  Landmarks l = face({280, 200}, {360, 200}, 4);
+  for (std::size_t i = 0; i < img.size(); ++i) {
+    const int lm = generic_face()[i].landmark;
+    l[size_t(lm)] = lm == 8 ? chin[i] : img[i];
+  }
+  return l;
+}
+
+TEST(ReferenceMeasures, ThePitchWithoutTheChinIsTheRigidPointsPitchWhenTheChinSlides) {
+  const cv::Size size(640, 480);
+  for (const auto& [yaw_deg, pitch_deg] : {std::pair{0.0, 0.0}, {10.0, 8.0}, {-8.0, 15.0}, {4.0, -6.0}}) {
+    SCOPED_TRACE(testing::Message() << yaw_deg << "," << pitch_deg);
+    // A rigid face: both readings are the pose.
+    const ReferenceFrame rigid = measure(posed_generic_face(yaw_deg, pitch_deg, size, pitch_deg), size);
+    ASSERT_TRUE(rigid.pose_valid && rigid.pose_no_chin_valid);
+    EXPECT_NEAR(rigid.pitch_rad / kDeg, pitch_deg, 0.05);
+    EXPECT_NEAR(rigid.pitch_no_chin_rad / kDeg, pitch_deg, 0.05);
+    // The chin's landmark follows the head by 0.3 of its pitch (cap12's chin moves 0.19 ES per
+    // radian of the reference's pitch where the model's moves ~0.7): the five rigid points
+    // still give the pose; the six-point fit does not.
+    const ReferenceFrame sliding = measure(posed_generic_face(yaw_deg, pitch_deg, size, 0.3 * pitch_deg), size);
+    ASSERT_TRUE(sliding.pose_valid && sliding.pose_no_chin_valid);
+    EXPECT_NEAR(sliding.pitch_no_chin_rad / kDeg, pitch_deg, 0.05);
+    // Head down, the six-point pitch is compressed towards 0 (8° → ~7°, 15° → ~12.5°).
+    if (pitch_deg > 0) {
+      EXPECT_LT(sliding.pitch_rad / kDeg, pitch_deg - 0.8);
+      EXPECT_GT(sliding.pitch_rad / kDeg, 0.0);
+    }
+  }
+}
+
 TEST(ReferenceStatistics, MedianPercentilePearsonAndF1ByHand) {
   EXPECT_DOUBLE_EQ(median({3, 1, 2}), 2);
   EXPECT_DOUBLE_EQ(median({4, 1, 2, 3}), 2.5);
@@ -148,6 +196,51 @@ TEST(ReferenceScoring, ClipScoreByHand) {
   EXPECT_EQ(s.au26.false_neg, 1);
   EXPECT_EQ(s.au26.false_pos, 0);
   EXPECT_EQ(s.au26.true_neg, 2);
+}
+
+TEST(ReferenceScoring, GainsAreTheSlopesOfTheTrackersAnglesOnTheReferencesAndRTheirCorrelation) {
+  const cv::Size size(640, 480);
+  const double yaws[] = {4, -4, 0, 8, -8}, pitches[] = {-6, -3, 0, 5, 10};
+  // chin_follows 1: a rigid face; 0.3: the chin's landmark slides (follows 0.3 of the pitch).
+  for (const double chin_follows : {1.0, 0.3}) {
+    SCOPED_TRACE(chin_follows);
+    std::vector<ReferenceRow> ref;
+    std::vector<TrackerRow> trk;
+    std::vector<double> ref_pitch, ref_yaw, trk_pitch, trk_yaw;
+    for (int f = 0; f < 5; ++f) {
+      ref.push_back({f, 0, true, posed_generic_face(yaws[f], pitches[f], size, chin_follows * pitches[f])});
+      const ReferenceFrame m = measure(ref.back().landmarks, size);
+      ASSERT_TRUE(m.pose_valid);
+      TrackerRow t;
+      t.frame = f;
+      t.found = true;
+      t.right_eye_px = m.right_eye_px;
+      t.left_eye_px = m.left_eye_px;
+      t.pitch_deg = 2 * pitches[f] + 1;  // twice the head's pitch
+      t.yaw_deg = 0.5 * yaws[f];         // half its yaw
+      trk.push_back(t);
+      ref_pitch.push_back(m.pitch_rad / kDeg);
+      ref_yaw.push_back(m.yaw_rad / kDeg);
+      trk_pitch.push_back(t.pitch_deg);
+      trk_yaw.push_back(t.yaw_deg);
+    }
+    const ClipScore s = score_clip(trk, ref, size);
+    ASSERT_EQ(s.scored_frames, 5);
+    // The gains are the slopes of the tracker's angle on the reference's six-point reading.
+    EXPECT_NEAR(s.pitch_gain, slope(ref_pitch, trk_pitch), 1e-9);
+    EXPECT_NEAR(s.yaw_gain, slope(ref_yaw, trk_yaw), 1e-9);
+    EXPECT_NEAR(s.pitch_r, pearson(trk_pitch, ref_pitch), 1e-9);
+    // Against the five rigid points: 2 (the slope of 2·p + 1 on p), whatever the chin does.
+    EXPECT_NEAR(s.pitch_no_chin_gain, 2.0, 0.02);
+    EXPECT_NEAR(s.pitch_no_chin_r, 1.0, 1e-3);
+    EXPECT_NEAR(s.pitch_no_chin_range_deg, 0.5 * (9.0 - -5.4), 0.05);  // p95 9, p5 −5.4 of −6…10
+    if (chin_follows == 1.0) {
+      EXPECT_NEAR(s.pitch_gain, 2.0, 0.02);
+      EXPECT_NEAR(s.yaw_gain, 0.5, 0.01);
+    } else {
+      EXPECT_GT(s.pitch_gain, 2.1);  // the compressed reading makes the same tracker look over-amplified
+    }
+  }
 }
 
 // A face with level eyes at (100,100)/(160,100) (ES 60), brows `brow_px` above the eye

@@ -50,6 +50,15 @@ struct ReferenceFrame {
   double roll_rad = 0;        ///< from the eye line: atan((REy − LEy)/(LEx − REx))
   double yaw_rad = 0, pitch_rad = 0;  ///< cv::solvePnP of generic_face(), see rotation_to_angles()
   bool pose_valid = false;
+  /// The pitch of the same solve without the chin (landmark 8), iterated from the six-point
+  /// pose; a second reading, not the bar's (issue 12, session 10, docs/tracker.md "Pitch:
+  /// what the nose's movement measures"). Landmark 8 is the lowest point of the face's
+  /// outline, a silhouette point (head tipped back, it lies on the jaw's underside), not a
+  /// point fixed on the chin: on cap12 it moves 0.19 ES per radian of the reference's pitch
+  /// where the model's rigid chin would move ~0.64, so the six-point fit reads less pitch
+  /// than the rigid points (nose tip, eye and mouth corners) show — 1/1.36 of it on cap12.
+  double pitch_no_chin_rad = 0;
+  bool pose_no_chin_valid = false;
   double lip_gap = 0;         ///< inner-lip gap in ES: mean |61−67|, |62−66|, |63−65|
   bool lips_apart = false;    ///< lip_gap > kLipsApartGap
   // Geometry behind the wrinkle-AU proxies (AuProxyRule), in ES, measured in the eye
@@ -144,6 +153,9 @@ struct ClipScore {
   double yaw_r = 0, pitch_r = 0, mouth_r = 0;
   double yaw_range_deg = 0, pitch_range_deg = 0;  ///< reference's (p95 − p5) / 2
   double yaw_gain = 0, pitch_gain = 0;  ///< least-squares slope of the tracker's angle on the reference's
+  /// The tracker's pitch against ReferenceFrame::pitch_no_chin_rad (a second reading, not
+  /// the bar's): Pearson r, slope, and that reading's (p95 − p5) / 2.
+  double pitch_no_chin_r = 0, pitch_no_chin_gain = 0, pitch_no_chin_range_deg = 0;
   F1 au26;
   /// The tracker's wrinkle AUs against the landmark proxies (AuProxyRule), found frames
   /// and misses alike (a frame the tracker missed counts as a negative), and how often
