@@ -76,28 +76,6 @@ TEST(ReferenceMeasures, RotationToAnglesHasTheMpeg4Signs) {
   EXPECT_NEAR(roll.yaw_rad, 0, 1e-12);
 }
 
-TEST(ReferenceMeasures, SolvePnPRecoversTheYawAndPitchOfAProjectedGenericFace) {
-  const cv::Size size(640, 480);
-  for (const auto& [yaw_deg, pitch_deg] : {std::pair{0.0, 0.0}, {15.0, 0.0}, {-10.0, 8.0}, {0.0, -12.0}}) {
-    // yaw +: R_y(−yaw); pitch +: R_x(+pitch).
-    const double y = -yaw_deg * kDeg, p = pitch_deg * kDeg;
-    const cv::Matx33d ry(std::cos(y), 0, std::sin(y), 0, 1, 0, -std::sin(y), 0, std::cos(y));
-    const cv::Matx33d rx(1, 0, 0, 0, std::cos(p), -std::sin(p), 0, std::sin(p), std::cos(p));
-    cv::Vec3d rvec;
-    cv::Rodrigues(cv::Mat(ry * rx), rvec);
-    std::vector<cv::Point3d> model;
-    for (const auto& g : generic_face()) model.push_back(g.position);
-    std::vector<cv::Point2d> img;
-    cv::projectPoints(model, rvec, cv::Vec3d(40, -20, 3000), assumed_camera(size), cv::noArray(), img);
-    Landmarks l = face({280, 200}, {360, 200}, 4);
-    for (std::size_t i = 0; i < model.size(); ++i) l[size_t(generic_face()[i].landmark)] = img[i];
-    const ReferenceFrame m = measure(l, size);
-    ASSERT_TRUE(m.pose_valid);
-    EXPECT_NEAR(m.yaw_rad / kDeg, yaw_deg, 0.05) << yaw_deg << "," << pitch_deg;
-    EXPECT_NEAR(m.pitch_rad / kDeg, pitch_deg, 0.05) << yaw_deg << "," << pitch_deg;
-  }
-}
-
 // The generic face turned by (yaw, pitch) and projected, on a face() whose eye centres sit
 // near the projected eyes. `chin_pitch_deg` poses the chin's landmark alone: a silhouette
 // point that does not follow the head (the outline's lowest point sliding along the jaw).
@@ -121,6 +99,16 @@ Landmarks posed_generic_face(double yaw_deg, double pitch_deg, cv::Size size, do
     l[size_t(lm)] = lm == 8 ? chin[i] : img[i];
   }
   return l;
+}
+
+TEST(ReferenceMeasures, SolvePnPRecoversTheYawAndPitchOfAProjectedGenericFace) {
+  const cv::Size size(640, 480);
+  for (const auto& [yaw_deg, pitch_deg] : {std::pair{0.0, 0.0}, {15.0, 0.0}, {-10.0, 8.0}, {0.0, -12.0}}) {
+    const ReferenceFrame m = measure(posed_generic_face(yaw_deg, pitch_deg, size, pitch_deg), size);
+    ASSERT_TRUE(m.pose_valid);
+    EXPECT_NEAR(m.yaw_rad / kDeg, yaw_deg, 0.05) << yaw_deg << "," << pitch_deg;
+    EXPECT_NEAR(m.pitch_rad / kDeg, pitch_deg, 0.05) << yaw_deg << "," << pitch_deg;
+  }
 }
 
 TEST(ReferenceMeasures, ThePitchWithoutTheChinIsTheRigidPointsPitchWhenTheChinSlides) {
