@@ -41,7 +41,7 @@ enum class Part : uint32_t {
   UpperTeeth = 4,
   LowerTeeth = 5,
   Tongue = 6,
-  MouthCavity = 7, ///< a dark closed bag behind the lips, seen when the mouth opens
+  MouthCavity = 7, ///< a dark bag behind the lips, faces turned inward (seen from inside: its near wall never hides the teeth)
   /// The tissue behind the face's left lid opening (conjunctiva), seen past the ball at
   /// the corners of a half-shut lid: a bag round the back of the ball with its faces
   /// turned inward, so its near wall is culled and hides nothing. Moves with the
