@@ -373,8 +373,7 @@ const model::Head& Deformer::deform(const FacePose& pose) {
   }
   // The upper teeth and the eye sockets stay with the skull: start from the neutral.
   for (size_t k = 0; k < posed_.parts.size(); ++k) {
-    const Part part = posed_.parts[k].part;
-    if (part != Part::UpperTeeth && part != Part::LeftEyeSocket && part != Part::RightEyeSocket) continue;
+    if (!follows_skull_only(posed_.parts[k].part)) continue;
     posed_.parts[k].mesh.positions = neutral_.parts[k].mesh.positions;
     posed_.parts[k].mesh.normals = neutral_.parts[k].mesh.normals;
   }

@@ -27,13 +27,14 @@ std::optional<DeformPath> parse_deform_path(std::string_view name) {
 
 namespace {
 render::DeformKind kind_of(Part part) {
+  if (Deformer::follows_skull_only(part)) return render::DeformKind::Skull;
   switch (part) {
     case Part::Skin: return render::DeformKind::Skin;
     case Part::LeftEye: return render::DeformKind::LeftEye;
     case Part::RightEye: return render::DeformKind::RightEye;
     case Part::UpperTeeth:
     case Part::LeftEyeSocket:
-    case Part::RightEyeSocket: return render::DeformKind::Skull;
+    case Part::RightEyeSocket: break;  // Deformer::follows_skull_only, answered above
     case Part::LowerTeeth:
     case Part::Tongue: return render::DeformKind::Jaw;
     case Part::MouthCavity: return render::DeformKind::JawBlend;

@@ -72,6 +72,11 @@ class Deformer {
   /// everywhere: the normals need the neighbours'. An empty list lifts it. Throws
   /// faceover::Error naming a vertex the skin does not have.
   void only_skin_normals(const std::vector<uint32_t>& skin_vertices) { skin_normals_.only(skin_vertices); }
+  /// Whether `part` only follows the head's rotation (the upper teeth, the eye sockets):
+  /// the one rule the CPU path and the vertex-shader path (gpu_deformation.h) both pose by.
+  static bool follows_skull_only(model::Part part) {
+    return part == model::Part::UpperTeeth || part == model::Part::LeftEyeSocket || part == model::Part::RightEyeSocket;
+  }
   /// The last posed head (the neutral before the first deform()).
   [[nodiscard]] const model::Head& posed() const { return posed_; }
   [[nodiscard]] const model::Head& neutral() const { return neutral_; }
