@@ -177,6 +177,31 @@ void BM_DrawFeedback(benchmark::State& state) {
   }
 }
 
+// The mouth corners alone (mouth.h find_lip_corners, AU12's cue), on the eyes the tracker
+// found in each frame, for the stage's share of mouth_us.
+void BM_LipCorners(benchmark::State& state) {
+  const auto& frames = frames_at(int(state.range(0)), int(state.range(1)));
+  if (frames.empty()) {
+    state.SkipWithError("no footage: run scripts/fetch-test-data");
+    return;
+  }
+  FaceTracker tracker;
+  std::vector<std::pair<cv::Point2d, cv::Point2d>> eyes;
+  for (const auto& f : frames) {
+    const Observation o = tracker.track(f, 0);
+    eyes.emplace_back(o.found ? o.right_eye_px : cv::Point2d(), o.found ? o.left_eye_px : cv::Point2d());
+  }
+  std::size_t i = 0, found = 0, n = 0;
+  for (auto _ : state) {
+    const auto c = faceover::tracker::find_lip_corners(frames[i], eyes[i].first, eyes[i].second);
+    found += c.found;
+    ++n;
+    benchmark::DoNotOptimize(c);
+    i = (i + 1) % frames.size();
+  }
+  state.counters["found_fraction"] = n ? double(found) / double(n) : 0.0;
+}
+
 #define SIZES ->Args({640, 480})->Args({1280, 720})->Args({1920, 1080})->Unit(benchmark::kMicrosecond)
 BENCHMARK(BM_Track) SIZES->MinTime(1.0);
 BENCHMARK(BM_TrackEyeOpening) SIZES->MinTime(1.0);
@@ -184,6 +209,7 @@ BENCHMARK(BM_TrackPaperConfig) SIZES->MinTime(1.0);
 BENCHMARK(BM_FrameCopy) SIZES->MinTime(0.5);
 BENCHMARK(BM_ColdStart) SIZES->Iterations(30);
 BENCHMARK(BM_DrawFeedback) SIZES;
+BENCHMARK(BM_LipCorners) SIZES->MinTime(0.5);
 
 }  // namespace
 

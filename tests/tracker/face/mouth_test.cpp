@@ -4,6 +4,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "synthetic_face.h"
+
 namespace faceover::tracker {
 namespace {
 
@@ -126,6 +128,69 @@ TEST(MouthCalibration, HysteresisDoesNotFlickerAtOneThreshold) {
   const double levels[] = {0.05, 0.085, 0.09, 0.07, 0.061, 0.089, 0.059, 0.08, 0.095};
   const bool expect[] = {false, false, true, true, true, true, false, false, true};
   for (std::size_t i = 0; i < std::size(levels); ++i) EXPECT_EQ(h.push(levels[i]), expect[i]) << i;
+}
+
+// The drawn lips (synthetic_face.h) are darker than the skin; their corners are known.
+LipCorners corners_of(const testing::DrawnFace& f) { return find_lip_corners(f.draw(), f.right_eye(), f.left_eye()); }
+
+TEST(LipCorners, TheDrawnLipsAreReadCornerToCornerLevelAndRolled) {
+  for (const double roll : {0.0, 10.0, -12.0}) {
+    testing::DrawnFace f;
+    f.roll_deg = roll;
+    const LipCorners c = corners_of(f);
+    ASSERT_TRUE(c.found) << roll;
+    const double es = f.eye_separation;
+    // The ellipse's tips are a pixel or two thin, so the line's depth falls through 40 %
+    // of the middle's just inside them: within 0.03 ES of the drawn corners.
+    EXPECT_NEAR(c.width, 2 * f.mouth_half_width_px() / es, 0.03) << roll;
+    EXPECT_LT(cv::norm(c.right_px - f.right_lip_corner()), 0.03 * es) << roll;
+    EXPECT_LT(cv::norm(c.left_px - f.left_lip_corner()), 0.03 * es) << roll;
+  }
+}
+
+TEST(LipCorners, AWiderMouthReadsWiderAndMovingTheFaceDoesNot) {
+  testing::DrawnFace f;
+  const LipCorners n = corners_of(f);
+  testing::DrawnFace smile = f;
+  smile.mouth_half_width_per_es = 0.48;  // each corner 0.1 ES further out
+  const LipCorners s = corners_of(smile);
+  ASSERT_TRUE(n.found && s.found);
+  EXPECT_NEAR(s.width - n.width, 2 * (smile.mouth_half_width_px() - f.mouth_half_width_px()) / f.eye_separation, 0.02);
+  testing::DrawnFace moved = f;
+  moved.head_centre += cv::Point2d(37, 21);  // the whole face, 37 px right and 21 px down
+  const LipCorners m = corners_of(moved);
+  ASSERT_TRUE(m.found);
+  EXPECT_NEAR(m.width, n.width, 0.01);
+  EXPECT_NEAR(m.right_px.x - n.right_px.x, 37, 0.5);
+  EXPECT_NEAR(m.right_px.y - n.right_px.y, 21, 1.0);
+}
+
+TEST(LipCorners, AnOpenMouthIsReadCornerToCorner) {
+  // Open, the lips part right to their corners, as a real mouth's do: the drawn opening
+  // (0.3 ES half width) is made as wide as the lips.
+  testing::DrawnFace f;
+  f.mouth_open_height = 18;
+  f.mouth_half_width_per_es = 0.31;
+  const LipCorners c = corners_of(f);
+  ASSERT_TRUE(c.found);
+  // The opening is far darker than the lips; its blurred end reaches past the corner by
+  // about 1 px a side here (0.02 ES): within 0.045 ES, under 3 px.
+  EXPECT_NEAR(c.width, 2 * f.mouth_half_width_px() / f.eye_separation, 0.045);
+}
+
+TEST(LipCorners, NoLineOrADarkBandAcrossTheWholeMouthGivesNoReading) {
+  testing::DrawnFace f;
+  cv::Mat flat(f.size, CV_8UC3, f.skin);
+  EXPECT_FALSE(find_lip_corners(flat, f.right_eye(), f.left_eye()).found);
+  // A moustache wider than the search band: the line runs to the band's end, no corner.
+  cv::Mat band = f.draw();
+  const cv::Point2d lip = f.bridge() + cv::Point2d(0, f.eye_separation);
+  cv::rectangle(band, cv::Point(int(lip.x - 60), int(lip.y - 4)), cv::Point(int(lip.x + 60), int(lip.y + 4)), {40, 45, 60},
+                cv::FILLED);
+  EXPECT_FALSE(find_lip_corners(band, f.right_eye(), f.left_eye()).found);
+  EXPECT_FALSE(find_lip_corners(cv::Mat(), f.right_eye(), f.left_eye()).found);
+  EXPECT_FALSE(find_lip_corners(f.draw(), f.right_eye(), f.right_eye() + cv::Point2d(1, 0)).found);  // eyes 1 px apart
+  EXPECT_FALSE(find_lip_corners(cv::Mat(f.size, CV_8UC1, cv::Scalar(100)), f.right_eye(), f.left_eye()).found);
 }
 
 }  // namespace

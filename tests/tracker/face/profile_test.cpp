@@ -251,6 +251,34 @@ TEST(ActorProfile, NeutralYawDeltaIsOptionalAndMustBeANumber) {
   fs::remove_all(dir);
 }
 
+// lip_corners (the AU12 calibration, issue 12 session 11) round-trips, is optional (a
+// profile written before it loads without it) and is refused with the field when damaged.
+TEST(ActorProfile, LipCornerCalibrationRoundTripsIsOptionalAndIsCheckedByField) {
+  const fs::path dir = temp_dir("lip_corners");
+  ActorProfile p = sample_profile();
+  EXPECT_FALSE(p.lip_corners.has_value());
+  p.save(dir / "none.json");
+  EXPECT_FALSE(ActorProfile::load(dir / "none.json").lip_corners.has_value());
+  p.lip_corners = LipCornerCalibration{0.74, 0.81, 0.06};
+  p.save(dir / "a.json");
+  const ActorProfile q = ActorProfile::load(dir / "a.json");
+  ASSERT_TRUE(q.lip_corners.has_value());
+  EXPECT_DOUBLE_EQ(q.lip_corners->neutral_width, 0.74);
+  EXPECT_DOUBLE_EQ(q.lip_corners->threshold, 0.81);
+  EXPECT_DOUBLE_EQ(q.lip_corners->c, 0.06);
+  // The tracker starts from it and reports it back until it has tracked a frame.
+  const FaceTracker tracker({}, q);
+  ASSERT_TRUE(tracker.profile().lip_corners.has_value());
+  EXPECT_DOUBLE_EQ(tracker.profile().lip_corners->threshold, 0.81);
+  keep_fixed_names(dir / "a.json");
+  const std::string head = R"({"format": "faceover.actor_profile", "version": 3, "templates": {"left": "a.left_eye.png", "right": "a.right_eye.png", "eye_separation_px": 40})";
+  write(dir / "missing.json", head + R"(, "lip_corners": {"neutral_width": 0.7, "au12_c": 0.06}})");
+  EXPECT_NE(error_of(dir / "missing.json").find("lip_corners.au12_threshold"), std::string::npos) << error_of(dir / "missing.json");
+  write(dir / "zero.json", head + R"(, "lip_corners": {"neutral_width": 0.7, "au12_threshold": 0, "au12_c": 0.06}})");
+  EXPECT_NE(error_of(dir / "zero.json").find("lip_corners"), std::string::npos) << error_of(dir / "zero.json");
+  fs::remove_all(dir);
+}
+
 TEST(ActorProfile, SavingWithoutTemplatesIsAnError) {
   const fs::path dir = temp_dir("empty");
   EXPECT_THROW(ActorProfile{}.save(dir / "x.json"), faceover::Error);

@@ -18,6 +18,7 @@ struct DrawnFace {
   double feature_dx = 0;          ///< features shifted right of the head centre (yaw)
   double feature_dy = -15;        ///< eye line relative to the head centre
   double mouth_open_height = 0;   ///< px, 0 = closed
+  double mouth_half_width_per_es = 0.38;  ///< the lips' half width: their corners at bridge ± this, 1 ES below it
   double roll_deg = 0;            ///< image rotated counter-clockwise about head_centre
   double gaze_dx = 0;             ///< both irises moved right inside the eye whites (px, unrotated)
   cv::Scalar skin{120, 150, 205}, background{150, 160, 150};
@@ -31,6 +32,11 @@ struct DrawnFace {
     const cv::Point2d d = p - head_centre;
     return head_centre + cv::Point2d(d.x * std::cos(th) + d.y * std::sin(th), -d.x * std::sin(th) + d.y * std::cos(th));
   }
+  /// The lips' drawn half width (whole pixels, as cv::ellipse takes it) and their corners
+  /// (subject's right = image left), 1 ES below the bridge.
+  double mouth_half_width_px() const { return std::floor(mouth_half_width_per_es * eye_separation); }
+  cv::Point2d right_lip_corner() const { return rotate(bridge() + cv::Point2d(-mouth_half_width_px(), eye_separation)); }
+  cv::Point2d left_lip_corner() const { return rotate(bridge() + cv::Point2d(mouth_half_width_px(), eye_separation)); }
   cv::Point2d left_eye() const { return rotate(left_eye_unrotated()); }
   cv::Point2d right_eye() const { return rotate(right_eye_unrotated()); }
 
@@ -48,7 +54,7 @@ struct DrawnFace {
     const cv::Point2d bn = bridge();
     cv::line(img, P(bn + cv::Point2d(0, 0.1 * es)), P(bn + cv::Point2d(-0.05 * es, 0.5 * es)), {95, 120, 170}, 2, cv::LINE_AA);
     const cv::Point2d mouth = bn + cv::Point2d(0, 1.0 * es);
-    cv::ellipse(img, P(mouth), cv::Size(int(0.38 * es), int(0.08 * es + mouth_open_height / 2)), 0, 0, 360,
+    cv::ellipse(img, P(mouth), cv::Size(int(mouth_half_width_per_es * es), int(0.08 * es + mouth_open_height / 2)), 0, 0, 360,
                 {95, 95, 175}, cv::FILLED, cv::LINE_AA);
     if (mouth_open_height > 0)
       cv::ellipse(img, P(mouth), cv::Size(int(0.3 * es), int(mouth_open_height / 2)), 0, 0, 360, {25, 20, 35},

@@ -452,6 +452,49 @@ TEST(FusedYaw, EachEstimateDividedByItsGainThenWeighted) {
 // drawn face whose features move inside the same head outline (a turn, as in
 // HeadSides.DrawnHeadSidesAndYawSign) turns the right way, a face moved as a whole does not
 // turn. pose=paper is unchanged: the paper's formula on the same frames.
+// AU12 from the mouth corners (issue 12 session 11, the default): the lips pulled wider
+// than the neutral frame's by more than lip_corner_pull_es turn AU12 on, and AU6 (the
+// crow's-feet score, unchanged on a drawn face) stays off; the paper's source reads AU12
+// off the crow's feet, the same score as AU6, so the two agree on every frame.
+TEST(Au12FromLipCorners, AWiderMouthIsAU12WithoutAU6AndThePapersSourceTiesThem) {
+  testing::DrawnFace face;
+  ActorProfile p;
+  p.templates = cut_actor_templates(face.draw(), face.left_eye(), face.right_eye(), TrackerConfig{});
+  ASSERT_TRUE(p.templates.valid());
+  EXPECT_EQ(TrackerConfig{}.au12_source, Au12Source::LipCorners);
+  TrackerConfig corners, crows;
+  set_option(crows, "au12", "crows");
+  EXPECT_EQ(crows.au12_source, Au12Source::CrowsFeet);
+  set_option(corners, "au12", "crows");
+  set_option(corners, "au12", "corners");
+  EXPECT_EQ(corners.au12_source, Au12Source::LipCorners);
+  EXPECT_THROW(set_option(corners, "au12", "smile"), faceover::Error);
+  EXPECT_THROW(set_option(corners, "lip_corner_pull", "0"), faceover::Error);
+  EXPECT_DOUBLE_EQ(corners.lip_corner_pull_es, 0.06);  // the refused value changed nothing
+  FaceTracker t(corners, p), paper(crows, p);
+  const Observation n = t.track(face.draw(), 0);
+  ASSERT_TRUE(n.found && n.lip_corners.found);
+  EXPECT_EQ(n.au(ActionUnit::Au12).state, 0);
+  ASSERT_TRUE(t.profile().lip_corners.has_value());
+  EXPECT_NEAR(t.profile().lip_corners->neutral_width, n.lip_corners.width, 1e-12);
+  EXPECT_NEAR(t.profile().lip_corners->threshold, n.lip_corners.width + corners.lip_corner_pull_es, 1e-12);
+  (void)paper.track(face.draw(), 0);
+  for (const double half_width : {0.38, 0.43, 0.5, 0.38}) {
+    testing::DrawnFace smile = face;
+    smile.mouth_half_width_per_es = half_width;  // 0.43: +0.1 ES wider; 0.5: +0.24 ES
+    const Observation o = t.track(smile.draw(), 0), q = paper.track(smile.draw(), 0);
+    ASSERT_TRUE(o.found && q.found && o.lip_corners.found) << half_width;
+    const bool wider = o.lip_corners.width >= n.lip_corners.width + corners.lip_corner_pull_es;
+    EXPECT_EQ(wider, half_width > 0.4) << half_width;
+    EXPECT_EQ(o.au(ActionUnit::Au12).state, wider ? 1 : 0) << half_width;
+    EXPECT_FLOAT_EQ(o.au(ActionUnit::Au12).activation, wider ? 1.f : 0.f) << half_width;
+    EXPECT_DOUBLE_EQ(o.au(ActionUnit::Au12).score, o.lip_corners.width) << half_width;
+    EXPECT_EQ(o.au(ActionUnit::Au6).state, 0) << half_width;
+    EXPECT_EQ(q.au(ActionUnit::Au12).state, q.au(ActionUnit::Au6).state) << half_width;
+    EXPECT_DOUBLE_EQ(q.au(ActionUnit::Au12).score, q.au(ActionUnit::Au6).score) << half_width;
+  }
+}
+
 TEST(CylinderYaw, TheTrackersYawIsTheCylinderReadingOfItsDeltaAndMovingIsNotTurning) {
   testing::DrawnFace face;
   ActorProfile p;

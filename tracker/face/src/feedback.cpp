@@ -32,6 +32,10 @@ void FaceTracker::draw_feedback(cv::Mat& img, const Observation& obs) const {
   // Fig. 7's outline image over the mouth region, in red.
   if (!obs.mouth_outline.empty() && obs.mouth_outline.size() == r.mouth.size())
     img(r.mouth).setTo(cv::Scalar(0, 0, 255), obs.mouth_outline);
+  // The mouth corners AU12 is read from (tracker.h Au12Source::LipCorners), in magenta.
+  if (obs.lip_corners.found)
+    for (const cv::Point2d& c : {obs.lip_corners.right_px, obs.lip_corners.left_px})
+      cv::drawMarker(img, c, cv::Scalar(255, 0, 255), cv::MARKER_TILTED_CROSS, std::max(4, int(0.1 * es)), lw);
   // One icon per active AU, along the top.
   int x = int(8 * scale);
   for (std::size_t i = 0; i < kActionUnitCount; ++i) {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -40,6 +42,98 @@ cv::Vec2i peak_bounds_containing(const std::vector<int>& dist, double mean_bin, 
 MouthThresholdPair calibrate_mouth(double neutral_height, const MouthCalibrationRule& r) {
   const double open = std::max(r.min_open, std::max(0.0, neutral_height) + r.open_margin);
   return {open, std::max(1e-3, open - r.hysteresis)};
+}
+
+LipCorners find_lip_corners(const cv::Mat& bgr, cv::Point2d right_eye, cv::Point2d left_eye, const LipCornerSearch& s) {
+  LipCorners out;
+  const double es = cv::norm(left_eye - right_eye);
+  if (bgr.empty() || bgr.type() != CV_8UC3 || !(es >= 2) || !(s.px_per_es > 0)) return out;
+  const cv::Point2d along = (left_eye - right_eye) * (1.0 / es), across(-along.y, along.x);
+  const cv::Point2d bridge = 0.5 * (left_eye + right_eye);
+  const int w = std::max(8, int(std::lround((s.along_max - s.along_min) * s.px_per_es)));
+  const int h = std::max(4, int(std::lround((s.below_max - s.below_min) * s.px_per_es)));
+  // Band pixel (u, v) ← frame bridge + along·(along_min + u/k)·es + across·(below_min + v/k)·es.
+  const double step = es / s.px_per_es;
+  const cv::Point2d origin = bridge + (along * s.along_min + across * s.below_min) * es;
+  const cv::Matx23d band_to_frame(along.x * step, across.x * step, origin.x, along.y * step, across.y * step, origin.y);
+  // Only the band's bounding box is converted to grey (a 1080p frame's whole grey image
+  // would cost more than the rest of this stage).
+  std::vector<cv::Point2f> box;
+  for (const cv::Point2d uv : {cv::Point2d(0, 0), cv::Point2d(w, 0), cv::Point2d(0, h), cv::Point2d(w, h)})
+    box.emplace_back(float(band_to_frame(0, 0) * uv.x + band_to_frame(0, 1) * uv.y + band_to_frame(0, 2)),
+                     float(band_to_frame(1, 0) * uv.x + band_to_frame(1, 1) * uv.y + band_to_frame(1, 2)));
+  const cv::Rect roi = (cv::boundingRect(box) + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, bgr.cols, bgr.rows);
+  if (roi.width < 2 || roi.height < 2) return out;
+  cv::Matx23d band_to_roi = band_to_frame;
+  band_to_roi(0, 2) -= roi.x;
+  band_to_roi(1, 2) -= roi.y;
+  cv::Mat grey, band;
+  cv::cvtColor(bgr(roi), grey, cv::COLOR_BGR2GRAY);
+  cv::warpAffine(grey, band, cv::Mat(band_to_roi), {w, h}, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
+                 cv::BORDER_REPLICATE);
+  band.convertTo(band, CV_32F);
+  if (s.blur_px > 0) cv::GaussianBlur(band, band, {0, 0}, s.blur_px);
+  // Per column: the median grey (the skin's level there) — the band is mostly skin.
+  cv::Mat columns = band.t();
+  std::vector<float> median(static_cast<std::size_t>(w));
+  for (int x = 0; x < w; ++x) {
+    std::vector<float> c(columns.ptr<float>(x), columns.ptr<float>(x) + h);
+    std::nth_element(c.begin(), c.begin() + h / 2, c.end());
+    median[size_t(x)] = c[size_t(h / 2)];
+  }
+  // The darkest row of the middle columns' mean starts the line.
+  const int mid = w / 2, half = std::max(1, int(std::lround(s.centre_half_width * s.px_per_es)));
+  cv::Mat centre;
+  cv::reduce(band.colRange(std::max(0, mid - half), std::min(w, mid + half + 1)), centre, 1, cv::REDUCE_AVG);
+  cv::Point dark;
+  double dark_grey = 0;
+  cv::minMaxLoc(centre, &dark_grey, nullptr, &dark, nullptr);
+  std::vector<float> mid_median(median.begin() + std::max(0, mid - half), median.begin() + std::min(w, mid + half + 1));
+  std::nth_element(mid_median.begin(), mid_median.begin() + mid_median.size() / 2, mid_median.end());
+  const double centre_depth = mid_median[mid_median.size() / 2] - dark_grey;
+  if (!(centre_depth > s.min_depth_grey)) return out;
+  const double level = s.depth_fraction * centre_depth;
+  // The darkest grey within ±follow_rows of `row` in column x, and its row.
+  const auto line_at = [&](int x, int row) {
+    const int lo = std::max(0, row - s.follow_rows), hi = std::min(h - 1, row + s.follow_rows);
+    int best = lo;
+    for (int y = lo + 1; y <= hi; ++y)
+      if (band.at<float>(y, x) < band.at<float>(best, x)) best = y;
+    return std::pair<int, double>{best, median[size_t(x)] - band.at<float>(best, x)};
+  };
+  double ends[2] = {0, 0};
+  int end_rows[2] = {0, 0};
+  for (int side = 0; side < 2; ++side) {
+    const int dir = side == 0 ? -1 : 1;
+    int row = dark.y, last = mid, gap = 0;
+    double last_depth = centre_depth;
+    for (int x = mid + dir; x > 0 && x < w - 1; x += dir) {
+      const auto [r, depth] = line_at(x, row);
+      if (depth >= level) {
+        row = r;
+        last = x;
+        last_depth = depth;
+        gap = 0;
+      } else if (++gap > s.gap_columns) {
+        break;
+      }
+    }
+    const int next = last + dir;
+    if (next <= 0 || next >= w - 1) return out;  // ran to the band's end: no corner seen
+    const double next_depth = line_at(next, row).second;
+    const double t = std::clamp((last_depth - level) / std::max(1e-6, last_depth - next_depth), 0.0, 1.0);
+    ends[side] = last + dir * t;
+    end_rows[side] = row;
+  }
+  const auto to_frame = [&](double u, double v) {
+    return cv::Point2d(band_to_frame(0, 0) * u + band_to_frame(0, 1) * v + band_to_frame(0, 2),
+                       band_to_frame(1, 0) * u + band_to_frame(1, 1) * v + band_to_frame(1, 2));
+  };
+  out.found = true;
+  out.right_px = to_frame(ends[0], end_rows[0]);
+  out.left_px = to_frame(ends[1], end_rows[1]);
+  out.width = (ends[1] - ends[0]) / s.px_per_es;
+  return out;
 }
 
 MouthMeasurement measure_mouth(const cv::Mat& bgr, cv::Rect region, double es, const MouthThresholds& t) {

@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 
 constexpr int kFacsOfDetector[kWrinkleDetectorCount] = {2, 4, 9, 12, 6};
 // The top-level keys this tracker reads and writes; every other key is the caller's.
-const std::set<std::string> kOwnedKeys{"format", "version", "templates", "neutral", "skin", "detectors", "point_pose", "mouth", "mouth_aus"};
+const std::set<std::string> kOwnedKeys{"format", "version", "templates", "neutral", "skin", "detectors", "point_pose", "mouth", "mouth_aus", "lip_corners"};
 
 [[noreturn]] void fail(const fs::path& p, const std::string& what) {
   throw faceover::Error("actor profile " + p.string() + ": " + what);
@@ -120,6 +120,15 @@ ActorProfile ActorProfile::parse(std::string_view text, const fs::path& path, co
     p.mouth.open_height = get<double>(m, "open_height", path, "mouth.");
     p.mouth.close_height = get<double>(m, "close_height", path, "mouth.");
     if (!p.mouth.valid()) fail(path, "fields 'mouth.open_height'/'mouth.close_height' must be > 0 with close <= open");
+  }
+  if (j.contains("lip_corners")) {
+    const json& l = j["lip_corners"];
+    LipCornerCalibration c;
+    c.neutral_width = get<double>(l, "neutral_width", path, "lip_corners.");
+    c.threshold = get<double>(l, "au12_threshold", path, "lip_corners.");
+    c.c = get<double>(l, "au12_c", path, "lip_corners.");
+    if (!c.valid()) fail(path, "fields 'lip_corners.neutral_width'/'au12_threshold'/'au12_c' must be > 0");
+    p.lip_corners = c;
   }
   if (version >= 3 && j.contains("mouth_aus")) {
     const json& m = j["mouth_aus"];
@@ -223,6 +232,10 @@ void ActorProfile::save(const fs::path& path) const {
                       {"au16_pucker_max_width", mouth_aus->pucker_max_width},
                       {"au16_pucker_min_height", mouth_aus->pucker_min_height},
                       {"au16_pucker_min_aspect", mouth_aus->pucker_min_aspect}};
+  if (lip_corners && lip_corners->valid())
+    j["lip_corners"] = {{"neutral_width", lip_corners->neutral_width},
+                        {"au12_threshold", lip_corners->threshold},
+                        {"au12_c", lip_corners->c}};
   j["templates"] = {{"left", left_name}, {"right", right_name}, {"eye_separation_px", templates.eye_separation_px}};
   if (neutral.valid())
     j["neutral"] = {{"head_width_px", neutral.head_width_px},

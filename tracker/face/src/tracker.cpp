@@ -17,6 +17,7 @@ double us_since(Clock::time_point t0) {
 constexpr int kFacs[kActionUnitCount] = {2, 4, 6, 9, 12, 16, 20, 26};
 // Wrinkle detector index (profile.h order: AU2, AU4, AU9, AU12, AU6) → Observation::aus index.
 constexpr std::size_t kDetectorAu[kWrinkleDetectorCount] = {0, 1, 3, 4, 2};
+constexpr std::size_t kAu12 = 4;  // Observation::aus' index of AU12
 
 cv::Rect clip(cv::Rect r, cv::Size s) { return r & cv::Rect(0, 0, s.width, s.height); }
 
@@ -113,9 +114,17 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
     c.eye_refine.down_per_es = d;
   } else if (key == "mouth_margin") {
     c.mouth_calibration.open_margin = number();
+  } else if (key == "au12") {
+    if (value == "corners") c.au12_source = Au12Source::LipCorners;
+    else if (value == "crows") c.au12_source = Au12Source::CrowsFeet;
+    else bad();
+  } else if (key == "lip_corner_pull") {
+    const double pull = number();
+    if (!(pull > 0 && pull < 1)) bad();  // a refused value leaves the configuration as it was
+    c.lip_corner_pull_es = pull;
   } else {
     throw faceover::Error("unknown tracker option '" + key +
-                          "' (eye_centres, recovery_eye_centres, eye_refine, eye_subpixel, face_box_eyes, pose, recovery, mouth_open, mouth_margin, nose_depth, eye_offset, eye_opening, eye_report, eye_refine_reach, eye_refine_down)");
+                          "' (eye_centres, recovery_eye_centres, eye_refine, eye_subpixel, face_box_eyes, pose, recovery, mouth_open, mouth_margin, nose_depth, eye_offset, eye_opening, eye_report, eye_refine_reach, eye_refine_down, au12, lip_corner_pull)");
   }
 }
 
@@ -147,6 +156,10 @@ FaceTracker::FaceTracker(TrackerConfig config, std::optional<ActorProfile> profi
       config_.mouth.pucker_min_height = profile->mouth_aus->pucker_min_height;
       config_.mouth.pucker_min_aspect = profile->mouth_aus->pucker_min_aspect;
     }
+    if (profile->lip_corners && profile->lip_corners->valid()) {
+      lip_cal_ = *profile->lip_corners;
+      au12_corners_ = WrinkleDetector(lip_cal_.threshold, lip_cal_.c, config_.wrinkle_beta, config_.wrinkle_interval_frames);
+    }
   }
 }
 
@@ -164,6 +177,8 @@ ActorProfile FaceTracker::profile() const {
   p.mouth_aus = MouthAuThresholds{config_.mouth.stretch_width, config_.mouth.pucker_max_width,
                                   config_.mouth.pucker_min_height, config_.mouth.pucker_min_aspect};
   for (std::size_t i = 0; i < kWrinkleDetectorCount; ++i) p.detectors[i] = {wrinkles_[i].threshold(), wrinkles_[i].c()};
+  if (au12_corners_.initialised())
+    p.lip_corners = LipCornerCalibration{lip_cal_.neutral_width, au12_corners_.threshold(), au12_corners_.c()};
   return p;
 }
 
@@ -358,6 +373,8 @@ void FaceTracker::measure(const cv::Mat& bgr, Observation& obs) {
   } else {
     obs.aus[7] = {m.height, config_.mouth.jaw_drop_height, int(m.au26), m.au26_intensity, m.au26_intensity};
   }
+  if (config_.au12_source == Au12Source::LipCorners)
+    obs.lip_corners = find_lip_corners(bgr, obs.right_eye_px, obs.left_eye_px, config_.lip_corners);
   obs.timings.mouth_us = us_since(t);
 
   t = Clock::now();
@@ -386,7 +403,30 @@ void FaceTracker::measure(const cv::Mat& bgr, Observation& obs) {
     // Wrinkle detectors are bivalent (paper §3.1): the chain takes their state.
     obs.aus[kDetectorAu[i]] = {scores[i], threshold, active ? 1 : 0, intensity, active ? 1.f : 0.f};
   }
+  if (config_.au12_source == Au12Source::LipCorners) read_au12_from_corners(obs);
   obs.timings.wrinkles_us = us_since(t);
+}
+
+void FaceTracker::read_au12_from_corners(Observation& obs) {
+  const LipCorners& lc = obs.lip_corners;
+  if (!au12_corners_.initialised()) {
+    if (!lc.found) {
+      obs.aus[kAu12] = {};
+      return;
+    }
+    // The first frame whose corners are read is the neutral one, as for the wrinkles.
+    const double c = config_.lip_corner_pull_es;
+    lip_cal_ = {lc.width, lc.width + c, c};
+    au12_corners_ = WrinkleDetector(lip_cal_.threshold, c, config_.wrinkle_beta, config_.wrinkle_interval_frames);
+  }
+  const double threshold = au12_corners_.threshold();
+  // A frame without a reading (a hand over the mouth, a shadow across it) keeps the last
+  // state rather than dropping the smile for a frame, and does not feed the detector's mean.
+  if (lc.found) au12_on_ = au12_corners_.push(lc.width);
+  const double score = lc.found ? lc.width : 0.0;
+  const float intensity =
+      lc.found ? float(std::clamp((lc.width - threshold) / au12_corners_.c(), 0.0, 1.0)) : (au12_on_ ? 1.f : 0.f);
+  obs.aus[kAu12] = {score, threshold, au12_on_ ? 1 : 0, intensity, au12_on_ ? 1.f : 0.f};
 }
 
 void FaceTracker::point_pose(const cv::Mat& bgr, Observation& obs) {

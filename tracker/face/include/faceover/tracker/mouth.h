@@ -14,6 +14,9 @@
 //   AU20 lip stretcher : width ≥ stretch_width (mouth opening pulled wide)
 //   AU16 lip pucker    : an opening narrower than pucker_max_width with
 //                        height ≥ pucker_min_height and height/width ≥ pucker_min_aspect
+//   AU12 lip-corner pull (beyond the paper, issue 12; tracker.h Au12Source): the
+//                        distance between the mouth corners (find_lip_corners), fed to
+//                        the paper's adaptive detector (wrinkles.h) as its score
 // Threading: free functions, reentrant.
 #pragma once
 
@@ -89,6 +92,46 @@ struct MouthThresholdPair {
   double open_height = 0, close_height = 0;
 };
 MouthThresholdPair calibrate_mouth(double neutral_height, const MouthCalibrationRule& rule = {});
+
+/// The mouth corners (beyond the paper, issue 12): the ends of the dark line between the
+/// lips. Lyons' classifier sees only the *inside* of an open mouth, so its width is 0 for a
+/// closed-lipped smile; the line where the lips meet (or the opening, when they part) is
+/// darker than the skin around it in every frame, open or closed, and the lip-corner pull
+/// of AU12 moves its ends apart.
+///
+/// Method: a band in the eye line's frame (so roll does not change it) from `along_min`
+/// to `along_max` ES across the bridge and `below_min` to `below_max` ES below it, resampled
+/// by cv::warpAffine at `px_per_es` and smoothed (cv::GaussianBlur, `blur_px`). Per column
+/// of the band, its depth is the column's median grey minus the darkest grey of the line
+/// there. The line starts at the darkest row of the middle ±`centre_half_width` ES; from
+/// there it is followed outwards column by column, its row moving at most `follow_rows`
+/// per column, while its depth is at least `depth_fraction` × the middle's (gaps of up to
+/// `gap_columns` crossed). Each corner is where the depth falls through that level,
+/// interpolated between columns. No reading (found = false) when the middle is not darker
+/// than `min_depth_grey` below its column median (no line: the band is off the face, or
+/// flat), or when the line runs to the band's end on either side (a moustache, a beard's
+/// edge or a shadow across the band: no corner is seen).
+struct LipCornerSearch {
+  double along_min = -0.75, along_max = 0.75;  ///< ES along the eye line, from the bridge
+  double below_min = 0.7, below_max = 1.6;     ///< ES below the bridge, perpendicular to it
+  double px_per_es = 80;                       ///< resampling: 0.0125 ES per band pixel
+  double blur_px = 1.5;                        ///< Gaussian σ, band pixels
+  double centre_half_width = 0.1;              ///< ES each side of the band's middle
+  double depth_fraction = 0.4;                 ///< the line ends below this × the middle's depth
+  double min_depth_grey = 5;                   ///< 8-bit grey levels
+  int follow_rows = 2;                         ///< band rows per column
+  int gap_columns = 2;
+};
+struct LipCorners {
+  bool found = false;
+  cv::Point2d right_px, left_px;  ///< subject's right corner (image left), left corner; frame pixels
+  double width = 0;               ///< corner to corner along the eye line, eye separations
+};
+/// `right_eye_px`, `left_eye_px`: the subject's eye centres (frame pixels) that define the
+/// eye line, the bridge (their midpoint) and the eye separation. Not found for an empty or
+/// non-CV_8UC3 frame, or eyes less than 2 px apart.
+LipCorners find_lip_corners(const cv::Mat& bgr, cv::Point2d right_eye_px, cv::Point2d left_eye_px,
+                            const LipCornerSearch& search = {});
 
 /// Measures the mouth inside `region_px` of a BGR frame. `eye_separation_px` > 0.
 MouthMeasurement measure_mouth(const cv::Mat& bgr, cv::Rect region_px, double eye_separation_px,

@@ -36,6 +36,10 @@ namespace faceover::tracker {
 /// The wrinkle detectors, in this order: AU2 forehead, AU4 brow, AU9 nose,
 /// AU12 and AU6 crow's-feet (see tracker.h).
 inline constexpr std::size_t kWrinkleDetectorCount = 5;
+/// The index of AU12's crow's-feet detector in that order. With tracker.h's default
+/// Au12Source::LipCorners AU12 is read from `ActorProfile::lip_corners` instead, and this
+/// detector only keeps the paper's reading for `au12=crows`.
+inline constexpr std::size_t kAu12CrowsFeetDetector = 3;
 
 struct DetectorState {
   double threshold = 0;  ///< t(n) at save time
@@ -69,6 +73,18 @@ struct MouthAuThresholds {
   }
 };
 
+/// Per-actor AU12 calibration (issue 12, tracker.h Au12Source::LipCorners): the mouth
+/// corners' distance on the neutral frame and the adaptive detector's state (wrinkles.h:
+/// the threshold in force at save time and its constant c), in eye separations. Optional
+/// in the file (key `lip_corners`, written since issue 12 session 11); without it the
+/// tracker calibrates on the first frame whose corners it reads.
+struct LipCornerCalibration {
+  double neutral_width = 0;
+  double threshold = 0;
+  double c = 0;
+  bool valid() const { return neutral_width > 0 && threshold > 0 && c > 0; }
+};
+
 struct ActorProfile {
   EyeTemplates templates;
   NeutralHead neutral;
@@ -80,6 +96,7 @@ struct ActorProfile {
   MouthCalibration mouth;
   /// Empty for a version-2 profile (the tracker's configuration then applies).
   std::optional<MouthAuThresholds> mouth_aus;
+  std::optional<LipCornerCalibration> lip_corners;
   /// Top-level keys of the file this tracker does not own, as a JSON object's text
   /// ("{}" or empty when none); save() writes them back unchanged.
   std::string unknown_keys_json;

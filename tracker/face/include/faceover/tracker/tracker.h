@@ -41,7 +41,7 @@ inline constexpr std::size_t kActionUnitCount = 8;
 int facs_number(std::size_t index);
 
 struct AuReading {
-  double score = 0;      ///< wrinkle score (mean Sobel magnitude) or mouth measure (width/height in ES)
+  double score = 0;      ///< wrinkle score (mean Sobel magnitude), mouth measure (width/height in ES) or, for AU12 from the lip corners, their distance (ES)
   double threshold = 0;  ///< threshold in force this frame (same units as score)
   int state = 0;         ///< bivalent output 0/1 (the paper's)
   float intensity = 0;   ///< beyond the paper: 0..1, (score − threshold)/threshold clamped
@@ -98,6 +98,7 @@ struct Observation {
   bool templates_cut = false;       ///< this frame's cold start cut the templates (FaceTracker::template_centres())
   StageTimings timings;
   cv::Mat mouth_outline;            ///< Fig. 7 outline over regions.mouth (CV_8UC1), may be empty
+  LipCorners lip_corners;           ///< the mouth corners, read only with Au12Source::LipCorners (AU12 is read from them)
   const AuReading& au(ActionUnit a) const { return aus[static_cast<std::size_t>(a) - 1]; }
 };
 
@@ -143,6 +144,18 @@ enum class PoseMethod : uint32_t {
   /// cylinder_yaw_rad: the head sides are skin edges that turn with the head), zero at the
   /// neutral frame (issue 12, session 9). The default.
   Cylinder,
+};
+
+/// What AU12 (lip-corner pull) is read from.
+enum class Au12Source : uint32_t {
+  /// Beyond the paper (issue 12 session 11, the default): the mouth corners' distance
+  /// (mouth.h find_lip_corners) fed to the paper's adaptive detector, t(0) = the neutral
+  /// frame's distance + `lip_corner_pull_es`, c = that margin. AU6 keeps the crow's-feet
+  /// score, so the two are read from different cues.
+  LipCorners = 1,
+  /// The paper's: the crow's-feet wrinkle score, the same score as AU6's, so the two fire
+  /// together (paper §3.1).
+  CrowsFeet,
 };
 
 struct TrackerConfig {
@@ -225,6 +238,15 @@ struct TrackerConfig {
   double fused_paper_yaw_gain = 0.11, fused_points_yaw_gain = 0.75, fused_paper_weight = 0.5;
   MouthOpen mouth_open = MouthOpen::Calibrated;
   MouthCalibrationRule mouth_calibration{};
+  /// Lip-corners AU12 since issue 12 session 11: AU12 F1 against the reference's corner
+  /// proxy 0.09 → 0.29 mean over the four validation clips with positives, AU6 no longer a copy
+  /// of it (docs/tracker.md). `au12=corners|crows`.
+  Au12Source au12_source = Au12Source::LipCorners;
+  LipCornerSearch lip_corners{};
+  /// The corners' widening that counts as AU12, ES: set a priori to the reference's own
+  /// lip-corner-pull proxy (bench/tracker/reference measures.h AuProxyRule::corner_pull),
+  /// not fitted. The adaptive detector's c. `lip_corner_pull` = <ES>.
+  double lip_corner_pull_es = 0.06;
 };
 
 /// Sets one TrackerConfig field by name from text, for command lines and tools:
@@ -233,7 +255,8 @@ struct TrackerConfig {
 /// `recovery` = widen|cascade, `recovery_eye_centres` = darkest|gradient, `mouth_open` = fixed|calibrated, `mouth_margin` = <ES>,
 /// `nose_depth` = <ES>, `eye_offset` = <ES>, `eye_opening` = 0|1, `eye_report` = iris|match|mean, `eye_refine_reach` = <ES> (the
 /// per-frame refinement's reach across the eye line, ±0.75× that up and down; 0 < r ≤ 0.5),
-/// `eye_refine_down` = <ES> (its reach below the matched eye alone, 0…0.5). Throws faceover::Error naming the key or the value.
+/// `eye_refine_down` = <ES> (its reach below the matched eye alone, 0…0.5), `au12` = corners|crows,
+/// `lip_corner_pull` = <ES> (0 < p < 1). Throws faceover::Error naming the key or the value.
 void set_option(TrackerConfig& config, const std::string& key, const std::string& value);
 
 /// The actor's eye templates cut from `bgr` centred on the two irises (frame pixels), at
@@ -286,6 +309,8 @@ class FaceTracker {
   /// recovery_eye_centres after a loss); sets obs.cold_started and obs.cascade_face.
   std::optional<CascadeFace> find_face(const cv::Mat& bgr, EyeCentres locator, Observation& obs);
   void measure(const cv::Mat& bgr, Observation& obs);
+  /// Au12Source::LipCorners: AU12 from obs.lip_corners through au12_corners_.
+  void read_au12_from_corners(Observation& obs);
 
   TrackerConfig config_;
   std::optional<CascadeEyeDetector> cascades_;
@@ -302,6 +327,9 @@ class FaceTracker {
   std::optional<HeadPose> last_point_pose_;
   MouthCalibration mouth_cal_;
   Hysteresis au26_;
+  LipCornerCalibration lip_cal_;
+  WrinkleDetector au12_corners_;
+  bool au12_on_ = false;            ///< the corners' AU12 state, held over frames the corners are not read
   std::optional<std::array<DetectorState, kWrinkleDetectorCount>> profile_detectors_;
   bool have_last_ = false;
   cv::Point2d last_left_, last_right_;
