@@ -64,8 +64,11 @@ void CalibrationPageTest::calibrateOnCap12ThenFaceoverTrackUsesTheSameThresholds
   page.apply_detector(0, 30.5, 4.25);
   page.apply_detector(2, 80.125, 9.5);
   page.apply_skin_tolerance(21.5);
+  // AU12's row is the mouth corners' detector (the default source), in eye separations.
+  QTRY_VERIFY_WITH_TIMEOUT(page.last_report().detectors[3].threshold > 0.3 && page.last_report().detectors[3].threshold < 1.5, 20000);
+  page.apply_detector(3, 0.9375, 0.0625);
   QTRY_VERIFY_WITH_TIMEOUT(page.last_report().detectors[0].threshold == 30.5 && page.last_report().detectors[2].c == 9.5 &&
-                               page.last_report().skin_tolerance == 21.5,
+                               page.last_report().detectors[3].c == 0.0625 && page.last_report().skin_tolerance == 21.5,
                            20000);
   // The score plots scroll with the footage (six seconds of it for the screenshot).
   QTRY_VERIFY_WITH_TIMEOUT(page.au_plot(0)->samples(0) > 150, 60000);
@@ -92,6 +95,9 @@ void CalibrationPageTest::calibrateOnCap12ThenFaceoverTrackUsesTheSameThresholds
   QVERIFY(std::abs(csv_cell(csv, 0, "au2_threshold").toDouble() - d.at(0).at("threshold").get<double>()) < 1e-4);
   QVERIFY(std::abs(csv_cell(csv, 0, "au9_threshold").toDouble() - d.at(2).at("threshold").get<double>()) < 1e-4);
   QVERIFY(std::abs(csv_cell(csv, 0, "au4_threshold").toDouble() - d.at(1).at("threshold").get<double>()) < 1e-4);
+  const auto& lc = j.at("lip_corners");
+  QCOMPARE(lc.at("au12_c").get<double>(), 0.0625);
+  QVERIFY(std::abs(csv_cell(csv, 0, "au12_threshold").toDouble() - lc.at("au12_threshold").get<double>()) < 1e-4);
 }
 
 void CalibrationPageTest::cameraFailingMidCalibrationKeepsTheCalibration() {

@@ -71,7 +71,7 @@ CalibrationPage::CalibrationPage(TrackingSession* session, QWidget* parent) : QW
     col += 4;
   }
 
-  auto* detectors = new QGroupBox("Thresholds (saved in the profile): wrinkle detectors' t and c, mouth AUs, skin", this);
+  auto* detectors = new QGroupBox("Thresholds (saved in the profile): detectors' t and c (AU12: the mouth corners' width, ES), mouth AUs, skin", this);
   auto* dl = new QGridLayout(detectors);
   for (size_t i = 0; i < faceover::tracker::kWrinkleDetectorCount; ++i) {
     thresholds_[i] = spin(detectors, 0.0001, 1000, 4);

@@ -321,6 +321,10 @@ void TrackingSession::open(const QString& spec, bool pace) {
         r.right_template = grey_to_qimage(p.templates.right);
         r.skin_tolerance = p.skin.ready() ? p.skin.max_distance() : 0;
         r.detectors = p.detectors;
+        if (w->config.au12_source == faceover::tracker::Au12Source::LipCorners)
+          r.detectors[faceover::tracker::kAu12CrowsFeetDetector] =
+              p.lip_corners ? faceover::tracker::DetectorState{p.lip_corners->threshold, p.lip_corners->c}
+                            : faceover::tracker::DetectorState{};
         if (p.mouth_aus) r.mouth_aus = *p.mouth_aus;
         r.mouth = p.mouth;
       }
@@ -391,6 +395,21 @@ void TrackingSession::set_detector(int index, double threshold, double c) {
       if (!(threshold > 0) || !(c >= 0)) {
         why = "a threshold must be > 0 and c >= 0";
         return false;
+      }
+      if (static_cast<std::size_t>(index) == faceover::tracker::kAu12CrowsFeetDetector &&
+          w.config.au12_source == faceover::tracker::Au12Source::LipCorners) {
+        // AU12 is read from the mouth corners: its row edits their detector (ES).
+        if (!p.lip_corners) {
+          why = "AU12's mouth corners have not been read yet";
+          return false;
+        }
+        if (!(c > 0)) {
+          why = "AU12's c (the corners' widening, ES) must be > 0";
+          return false;
+        }
+        p.lip_corners->threshold = threshold;
+        p.lip_corners->c = c;
+        return true;
       }
       p.detectors[static_cast<std::size_t>(index)] = {threshold, c};
       return true;

@@ -65,6 +65,10 @@ struct SessionReport {
   bool calibrated = false;         ///< templates and neutral head exist
   QImage left_template, right_template;  ///< the current eye templates (grey)
   double skin_tolerance = 0;       ///< SkinModel::max_distance (0 before calibration)
+  /// The detectors the calibration page edits, in profile.h's order. AU12's row is the
+  /// detector in force for AU12: with the tracker's default (Au12Source::LipCorners) the
+  /// mouth corners' (ActorProfile::lip_corners, in eye separations; 0 until the corners
+  /// have been read), with `au12=crows` the crow's-feet one.
   std::array<faceover::tracker::DetectorState, faceover::tracker::kWrinkleDetectorCount> detectors{};
   faceover::tracker::MouthAuThresholds mouth_aus;  ///< AU16/AU20 thresholds in force
   faceover::tracker::MouthCalibration mouth;       ///< AU26's open/close heights
@@ -90,6 +94,8 @@ class TrackingSession : public QObject {
   /// and recuts it there.
   void move_template(bool left_eye, QPointF delta_px);
   /// Detector i (AU 2, 4, 9, 12, 6 as profile.h orders them): threshold t and constant c.
+  /// AU12's is the one in force (SessionReport::detectors): with the mouth corners, t and c
+  /// are in eye separations and are refused until the corners have been read once.
   void set_detector(int index, double threshold, double c);
   void set_skin_tolerance(double max_distance);
   /// The mouth AUs' thresholds, saved in the profile (profile.h MouthAuThresholds and
