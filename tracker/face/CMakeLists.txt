@@ -8,6 +8,7 @@ faceover_library(faceover_tracker ALIAS faceover::tracker
     src/pose.cpp
     src/mouth.cpp
     src/wrinkles.cpp
+    src/brows.cpp
     src/profile.cpp
     src/tracker.cpp
     src/feedback.cpp

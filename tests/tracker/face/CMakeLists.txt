@@ -8,6 +8,7 @@ faceover_test(tracker_test
     pose_test.cpp
     mouth_test.cpp
     wrinkles_test.cpp
+    brows_test.cpp
     profile_test.cpp
     tracker_test.cpp
     feedback_test.cpp

@@ -549,6 +549,73 @@ TEST(CylinderYaw, TheTrackersYawIsTheCylinderReadingOfItsDeltaAndMovingIsNotTurn
   EXPECT_NEAR(m.yaw_rad, 0.0, 0.03);
 }
 
+// BrowCue::Position (issue 12, not default): on a drawn face tracked from a profile's
+// templates, AU2 fires when the brows are raised 4 px (0.067 ES) and AU4 when they are
+// lowered 3 px (0.05 ES), each against the first frame; the face moved and rolled without
+// moving its brows fires neither. The score is the raise in ES. The paper's wrinkle cue
+// stays the default and keeps its own scores.
+TEST(BrowPosition, RaisedAndLoweredDrawnBrowsFireAu2AndAu4AndMovingTheFaceFiresNeither) {
+  EXPECT_EQ(TrackerConfig{}.brow_cue, BrowCue::Wrinkles);
+  testing::DrawnFace face;
+  ActorProfile p;
+  p.templates = cut_actor_templates(face.draw(), face.left_eye(), face.right_eye(), TrackerConfig{});
+  ASSERT_TRUE(p.templates.valid());
+  TrackerConfig c;
+  set_option(c, "brows", "position");
+  EXPECT_EQ(c.brow_cue, BrowCue::Position);
+  FaceTracker t(c, p), paper(TrackerConfig{}, p);
+  const Observation n = t.track(face.draw(), 0);
+  ASSERT_TRUE(n.found);
+  EXPECT_TRUE(n.brows.measured);
+  EXPECT_EQ(n.au(ActionUnit::Au2).state + n.au(ActionUnit::Au4).state, 0);
+  auto frame = [&](double raise_px, cv::Point2d move, double roll) {
+    testing::DrawnFace f = face;
+    f.brow_raise = raise_px;
+    f.head_centre += move;
+    f.roll_deg = roll;
+    const Observation o = t.track(f.draw(), 0);
+    EXPECT_TRUE(o.found && o.brows.measured);
+    return o;
+  };
+  Observation o = frame(4, {}, 0);
+  EXPECT_EQ(o.au(ActionUnit::Au2).state, 1);
+  EXPECT_EQ(o.au(ActionUnit::Au4).state, 0);
+  EXPECT_NEAR(o.au(ActionUnit::Au2).score, 4.0 / face.eye_separation, 0.012);
+  EXPECT_EQ(o.au(ActionUnit::Au2).activation, 1.f);
+  o = frame(0, {}, 0);
+  EXPECT_EQ(o.au(ActionUnit::Au2).state + o.au(ActionUnit::Au4).state, 0);
+  o = frame(-3, {}, 0);
+  EXPECT_EQ(o.au(ActionUnit::Au4).state, 1);
+  EXPECT_EQ(o.au(ActionUnit::Au2).state, 0);
+  EXPECT_NEAR(o.au(ActionUnit::Au4).score, 3.0 / face.eye_separation, 0.012);
+  for (const auto& [move, roll] : {std::pair{cv::Point2d(15, 10), 0.0}, std::pair{cv::Point2d(-10, 5), 8.0}}) {
+    o = frame(0, move, roll);
+    EXPECT_EQ(o.au(ActionUnit::Au2).state + o.au(ActionUnit::Au4).state, 0) << move << " " << roll;
+    EXPECT_NEAR(o.au(ActionUnit::Au2).score, 0.0, 0.015) << move << " " << roll;
+  }
+  // The default's AU2 is the forehead's wrinkle score (the raised brows reach into it), not
+  // a height in ES.
+  testing::DrawnFace raised = face;
+  raised.brow_raise = 12;
+  (void)paper.track(face.draw(), 0);
+  const Observation w = paper.track(raised.draw(), 0);
+  ASSERT_TRUE(w.found);
+  EXPECT_FALSE(w.brows.measured);
+  EXPECT_DOUBLE_EQ(w.au(ActionUnit::Au2).score,
+                   wrinkle_score(raised.draw(), w.regions.forehead, TrackerConfig{}.canonical_es_px / w.eye_separation_px));
+}
+
+// `brows` picks the cue both ways; `wrinkle_illum` is in the on/off keys' test below.
+TEST(TrackerOptions, BrowCueParsesBothWaysAndRejectsOtherValues) {
+  TrackerConfig c;
+  set_option(c, "brows", "position");
+  EXPECT_EQ(c.brow_cue, BrowCue::Position);
+  set_option(c, "brows", "wrinkles");
+  EXPECT_EQ(c.brow_cue, BrowCue::Wrinkles);
+  for (const char* bad : {"geometry", "", "Position"}) EXPECT_THROW(set_option(c, "brows", bad), faceover::Error) << bad;
+  EXPECT_FALSE(TrackerConfig{}.normalise_illumination);  // not default: mixed on validation (docs/tracker.md)
+}
+
 TEST(TrackerOptions, EyeOpeningAndRefineReachesParseAndRejectBadValues) {
   TrackerConfig c;
   EXPECT_FALSE(c.eye_opening_along);  // off by default: it lost on the validation clips
@@ -567,7 +634,7 @@ TEST(TrackerOptions, EyeOpeningAndRefineReachesParseAndRejectBadValues) {
 }
 
 TEST(TrackerOptions, EveryOnOffKeyTakesOnlyZeroOrOneAndTheErrorNamesTheKey) {
-  for (const char* key : {"eye_subpixel", "face_box_eyes", "eye_refine", "eye_opening"}) {
+  for (const char* key : {"eye_subpixel", "face_box_eyes", "eye_refine", "eye_opening", "wrinkle_illum"}) {
     SCOPED_TRACE(key);
     TrackerConfig c;
     set_option(c, key, "1");
@@ -575,7 +642,8 @@ TEST(TrackerOptions, EveryOnOffKeyTakesOnlyZeroOrOneAndTheErrorNamesTheKey) {
     set_option(c, key, "0");
     // Each key moves its own field: "1" then "0" must not leave the config as "1" left it.
     EXPECT_FALSE(on.eye_refine.subpixel == c.eye_refine.subpixel && on.face_box_eyes == c.face_box_eyes &&
-                 on.refine_eyes_every_frame == c.refine_eyes_every_frame && on.eye_opening_along == c.eye_opening_along);
+                 on.refine_eyes_every_frame == c.refine_eyes_every_frame && on.eye_opening_along == c.eye_opening_along &&
+                 on.normalise_illumination == c.normalise_illumination);
     for (const char* bad : {"2", "yes", "", "1 ", "01"}) {
       try {
         set_option(c, key, bad);

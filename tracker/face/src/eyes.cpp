@@ -19,14 +19,13 @@ cv::Mat grey_of(const cv::Mat& bgr_roi) {
   return g;
 }
 
-// Parabola vertex through three samples; offset in [-0.5, 0.5] from the middle one.
+}  // namespace
+
 double parabolic_offset(float a, float b, float c) {
   const double den = double(a) - 2.0 * b + c;
   if (std::abs(den) < 1e-12) return 0.0;
   return std::clamp(0.5 * (double(a) - c) / den, -0.5, 0.5);
 }
-
-}  // namespace
 
 cv::Mat cut_patch(const cv::Mat& bgr, cv::Point2d c, double k, cv::Size size) {
   if (bgr.empty() || bgr.type() != CV_8UC3 || !(k > 0) || size.width <= 0 || size.height <= 0) return {};

@@ -122,16 +122,22 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
     const double pull = number();
     if (!(pull > 0 && pull < 1)) bad();  // a refused value leaves the configuration as it was
     c.lip_corner_pull_es = pull;
+  } else if (key == "brows") {
+    if (value == "wrinkles") c.brow_cue = BrowCue::Wrinkles;
+    else if (value == "position") c.brow_cue = BrowCue::Position;
+    else bad();
+  } else if (key == "wrinkle_illum") {
+    c.normalise_illumination = flag();
   } else {
     throw faceover::Error("unknown tracker option '" + key +
-                          "' (eye_centres, recovery_eye_centres, eye_refine, eye_subpixel, face_box_eyes, pose, recovery, mouth_open, mouth_margin, nose_depth, eye_offset, eye_opening, eye_report, eye_refine_reach, eye_refine_down, au12, lip_corner_pull)");
+                          "' (eye_centres, recovery_eye_centres, eye_refine, eye_subpixel, face_box_eyes, pose, recovery, mouth_open, mouth_margin, nose_depth, eye_offset, eye_opening, eye_report, eye_refine_reach, eye_refine_down, au12, lip_corner_pull, brows, wrinkle_illum)");
   }
 }
 
 int facs_number(std::size_t index) { return index < kActionUnitCount ? kFacs[index] : 0; }
 
 FaceTracker::FaceTracker(TrackerConfig config, std::optional<ActorProfile> profile)
-    : config_(std::move(config)), point_pose_(config_.nose_depth_per_es) {
+    : config_(std::move(config)), brows_(config_.brow_rule), point_pose_(config_.nose_depth_per_es) {
   cascades_.emplace(config_.cascade_dir);
   if (profile) {
     if (!profile->templates.valid()) throw faceover::Error("tracker: the actor profile has no valid eye templates");
@@ -404,6 +410,19 @@ void FaceTracker::measure(const cv::Mat& bgr, Observation& obs) {
     obs.aus[kDetectorAu[i]] = {scores[i], threshold, active ? 1 : 0, intensity, active ? 1.f : 0.f};
   }
   if (config_.au12_source == Au12Source::LipCorners) read_au12_from_corners(obs);
+  if (config_.brow_cue == BrowCue::Position) {
+    const cv::Point2d along = (obs.left_eye_px - obs.right_eye_px) * (1.0 / es);
+    obs.brows = brows_.push(brow_height_per_es(bgr, obs.left_eye_px, along, es, config_.brow_search),
+                            brow_height_per_es(bgr, obs.right_eye_px, along, es, config_.brow_search));
+    const BrowRule& r = config_.brow_rule;
+    const double raise = obs.brows.raise_per_es;
+    const double t2 = obs.brows.au2 ? r.raise_off_per_es : r.raise_on_per_es;
+    const double t4 = obs.brows.au4 ? r.lower_off_per_es : r.lower_on_per_es;
+    // A level for the chain's intensity like the mouth AUs': the measure over twice its threshold.
+    const auto level = [](double x, double t) { return float(std::clamp(x / (2 * t), 0.0, 1.0)); };
+    obs.aus[0] = {raise, t2, obs.brows.au2 ? 1 : 0, level(raise, r.raise_on_per_es), obs.brows.au2 ? 1.f : 0.f};
+    obs.aus[1] = {-raise, t4, obs.brows.au4 ? 1 : 0, level(-raise, r.lower_on_per_es), obs.brows.au4 ? 1.f : 0.f};
+  }
   obs.timings.wrinkles_us = us_since(t);
 }
 

@@ -51,6 +51,10 @@ EyeTemplates cut_eye_templates(const cv::Mat& bgr, cv::Point2d left_eye_px, cv::
 /// nose template (pose.h) are cut with it.
 cv::Mat cut_patch(const cv::Mat& bgr, cv::Point2d centre_px, double scale, cv::Size size);
 
+/// The vertex of the parabola through three equally spaced samples (a, b, c) of a peak at
+/// b, as an offset from b in samples, clamped to ±0.5; 0 when they are collinear.
+double parabolic_offset(float a, float b, float c);
+
 /// One template match: centre in source pixels and its normalised correlation (−1..1).
 struct EyeCandidate {
   cv::Point2d centre_px;

@@ -24,6 +24,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "faceover/tracker/brows.h"
 #include "faceover/tracker/eyes.h"
 #include "faceover/tracker/head.h"
 #include "faceover/tracker/mouth.h"
@@ -41,7 +42,10 @@ inline constexpr std::size_t kActionUnitCount = 8;
 int facs_number(std::size_t index);
 
 struct AuReading {
-  double score = 0;      ///< wrinkle score (mean Sobel magnitude), mouth measure (width/height in ES) or, for AU12 from the lip corners, their distance (ES)
+  /// Wrinkle score (mean Sobel magnitude), mouth measure (width/height in ES), for AU12 from
+  /// the lip corners their distance (ES), or, for AU2/AU4 with BrowCue::Position, the brows'
+  /// raise above neutral in ES (AU4: the lowering, −raise).
+  double score = 0;
   double threshold = 0;  ///< threshold in force this frame (same units as score)
   int state = 0;         ///< bivalent output 0/1 (the paper's)
   float intensity = 0;   ///< beyond the paper: 0..1, (score − threshold)/threshold clamped
@@ -97,6 +101,7 @@ struct Observation {
   std::optional<CascadeFace> cascade_face;
   bool templates_cut = false;       ///< this frame's cold start cut the templates (FaceTracker::template_centres())
   StageTimings timings;
+  BrowReading brows;                ///< BrowCue::Position's reading (measured = false otherwise)
   cv::Mat mouth_outline;            ///< Fig. 7 outline over regions.mouth (CV_8UC1), may be empty
   LipCorners lip_corners;           ///< the mouth corners, read only with Au12Source::LipCorners (AU12 is read from them)
   const AuReading& au(ActionUnit a) const { return aus[static_cast<std::size_t>(a) - 1]; }
@@ -158,6 +163,12 @@ enum class Au12Source : uint32_t {
   CrowsFeet,
 };
 
+/// What AU2 (brows raised) and AU4 (brows lowered) are read from.
+enum class BrowCue : uint32_t {
+  Wrinkles = 1,  ///< the paper's: forehead and glabella wrinkle scores (wrinkles.h)
+  Position,      ///< beyond the paper: the brows' height above the irises (brows.h)
+};
+
 struct TrackerConfig {
   std::string cascade_dir = "/usr/share/opencv4/haarcascades";
   double canonical_es_px = 40.0;     ///< working eye separation for matching and wrinkles
@@ -189,7 +200,11 @@ struct TrackerConfig {
   double wrinkle_c_per_neutral = 0.15;  ///< c = this × the neutral frame's score
   double wrinkle_beta = 0.95;
   std::size_t wrinkle_interval_frames = 100;
-  bool normalise_illumination = false;  ///< beyond the paper, before the wrinkle detectors
+  bool normalise_illumination = false;  ///< beyond the paper, before the wrinkle detectors (`wrinkle_illum=0|1`)
+  /// AU2/AU4's cue (`brows=wrinkles|position`).
+  BrowCue brow_cue = BrowCue::Wrinkles;
+  BrowSearch brow_search{};
+  BrowRule brow_rule{};
   EyeCentres eye_centres = EyeCentres::Gradient;
   /// Beyond the paper (issue 12): when the eye cascades find no eyes in any face (squeezed
   /// eyes, glasses, a mesh drawn over them), place them by the largest face box's
@@ -256,7 +271,8 @@ struct TrackerConfig {
 /// `nose_depth` = <ES>, `eye_offset` = <ES>, `eye_opening` = 0|1, `eye_report` = iris|match|mean, `eye_refine_reach` = <ES> (the
 /// per-frame refinement's reach across the eye line, ±0.75× that up and down; 0 < r ≤ 0.5),
 /// `eye_refine_down` = <ES> (its reach below the matched eye alone, 0…0.5), `au12` = corners|crows,
-/// `lip_corner_pull` = <ES> (0 < p < 1). Throws faceover::Error naming the key or the value.
+/// `lip_corner_pull` = <ES> (0 < p < 1), `brows` = wrinkles|position, `wrinkle_illum` = 0|1
+/// (normalise_illumination). Throws faceover::Error naming the key or the value.
 void set_option(TrackerConfig& config, const std::string& key, const std::string& value);
 
 /// The actor's eye templates cut from `bgr` centred on the two irises (frame pixels), at
@@ -321,6 +337,7 @@ class FaceTracker {
   void point_pose(const cv::Mat& bgr, Observation& obs);
 
   std::array<WrinkleDetector, kWrinkleDetectorCount> wrinkles_{};
+  BrowTracker brows_;
   cv::Mat nose_template_;           ///< CV_8UC1 at the canonical scale, cut on the neutral frame
   PointPose point_pose_;
   cv::Point2d nose_offset_es_;      ///< last nose position in the eye frame (along, across), ES
