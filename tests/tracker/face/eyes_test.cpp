@@ -230,6 +230,44 @@ TEST(EyeCentreLocation, SubpixelRefinementFindsAPupilBetweenGridPoints) {
   RecordProperty("subpixel_error_px", std::to_string(subpixel_error));
 }
 
+// The band's pixel (u, v) reads anchor + (along·(u − au) + across·(v − av)) / scale: on a
+// frame whose value is a linear function of the position the band holds that function of
+// to_frame(u, v), level and rolled, read from the whole frame or from its source_rect part
+// alike; inside() refuses a band whose corner leaves the frame.
+TEST(EyeLineBand, ReadsTheFrameAtToFrameLevelRolledAndFromAPart) {
+  cv::Mat ramp(200, 300, CV_32FC1);
+  const auto value = [](cv::Point2d p) { return float(2 * p.x + 3 * p.y); };
+  for (int y = 0; y < ramp.rows; ++y)
+    for (int x = 0; x < ramp.cols; ++x) ramp.at<float>(y, x) = value({double(x), double(y)});
+  for (double roll_deg : {0.0, 12.0}) {
+    SCOPED_TRACE(roll_deg);
+    const double th = roll_deg * M_PI / 180;
+    const EyeLineBand band{{150, 100}, {std::cos(th), -std::sin(th)}, 2.0, {10, 5}, cv::Size(21, 11)};
+    EXPECT_NEAR(cv::norm(band.to_frame({10, 5}) - cv::Point2d(150, 100)), 0.0, 1e-12);
+    // One band pixel along is half a frame pixel along the eye line; one down is half a
+    // pixel across it, image down at roll 0.
+    EXPECT_NEAR(cv::norm(band.to_frame({11, 5}) - band.to_frame({10, 5}) - 0.5 * band.along), 0.0, 1e-12);
+    EXPECT_NEAR(band.across().x, std::sin(th), 1e-12);
+    EXPECT_NEAR(band.across().y, std::cos(th), 1e-12);
+    ASSERT_TRUE(band.inside(ramp.size()));
+    const cv::Mat whole = band.resample(ramp);
+    ASSERT_EQ(whole.size(), band.size);
+    ASSERT_EQ(whole.type(), CV_32FC1);
+    const cv::Rect part = band.source_rect(ramp.size());
+    EXPECT_LT(part.area(), ramp.size().area() / 10);
+    const cv::Mat from_part = band.resample(ramp(part), part.tl());
+    for (int v = 0; v < band.size.height; ++v)
+      for (int u = 0; u < band.size.width; ++u) {
+        // warpAffine places its samples to 1/32 pixel: within 5/64 of this ramp's value (twice allowed).
+        EXPECT_NEAR(whole.at<float>(v, u), value(band.to_frame({double(u), double(v)})), 5.0 / 32 + 1e-3) << u << "," << v;
+        EXPECT_NEAR(from_part.at<float>(v, u), whole.at<float>(v, u), 1e-3) << u << "," << v;
+      }
+  }
+  EXPECT_FALSE((EyeLineBand{{5, 100}, {1, 0}, 1.0, {10, 5}, cv::Size(21, 11)}.inside({300, 200})));
+  EXPECT_FALSE((EyeLineBand{{150, 196}, {1, 0}, 1.0, {10, 5}, cv::Size(21, 11)}.inside({300, 200})));
+  EXPECT_TRUE((EyeLineBand{{10, 194}, {1, 0}, 1.0, {10, 5}, cv::Size(21, 11)}.inside({300, 200})));
+}
+
 TEST(EyeOpening, ShiftIsTheOpeningsCentreMinusTheIrisAlongTheEyeLine) {
   // A drawn eye whose pupil looks sideways inside the opening: the shift must be the
   // opening's centre minus the pupil, in ES, whatever the gaze; level and rolled 10°.

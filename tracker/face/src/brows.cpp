@@ -16,7 +16,6 @@ std::optional<double> brow_height_per_es(const cv::Mat& bgr, cv::Point2d iris, c
   const double an = cv::norm(a);
   if (!(an > 0)) return std::nullopt;
   a *= 1.0 / an;
-  const cv::Point2d down(-a.y, a.x);  // perpendicular to the eye line, image down at roll 0
   const double k = s.working_es_px / es;
   const int half_w = std::max(1, int(std::lround(s.half_width_per_es * s.working_es_px)));
   // Rows beyond both ends of the search, so the blur and the derivative see real pixels there.
@@ -25,17 +24,9 @@ std::optional<double> brow_height_per_es(const cv::Mat& bgr, cv::Point2d iris, c
   const int rows = int(std::floor(far_px - near_px)) + 1;
   // Row v lies far_px − v working pixels above the iris. The band's corners must lie in the
   // frame: a replicated border would make a step of its own.
-  for (int u : {-half_w, half_w})
-    for (double d : {far_px, far_px - (rows - 1)}) {
-      const cv::Point2d p = iris + (a * u - down * d) * (1.0 / k);
-      if (p.x < 0 || p.y < 0 || p.x > bgr.cols - 1 || p.y > bgr.rows - 1) return std::nullopt;
-    }
-  // dst (u, v) -> src = iris + a·(u − half_w)/k + down·(v − far_px)/k.
-  const cv::Mat m = (cv::Mat_<double>(2, 3) << a.x / k, down.x / k, iris.x - (a.x * half_w + down.x * far_px) / k,
-                     a.y / k, down.y / k, iris.y - (a.y * half_w + down.y * far_px) / k);
-  cv::Mat band;
-  cv::warpAffine(bgr, band, m, cv::Size(2 * half_w + 1, rows), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
-                 cv::BORDER_REPLICATE);
+  const EyeLineBand frame{iris, a, k, cv::Point2d(half_w, far_px), cv::Size(2 * half_w + 1, rows)};
+  if (!frame.inside(bgr.size())) return std::nullopt;
+  cv::Mat band = frame.resample(bgr);
   if (band.channels() == 3) cv::cvtColor(band, band, cv::COLOR_BGR2GRAY);
   band.convertTo(band, CV_32F);
   const double sigma = s.blur_sigma_per_es * s.working_es_px;

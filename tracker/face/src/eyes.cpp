@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -25,6 +26,37 @@ double parabolic_offset(float a, float b, float c) {
   const double den = double(a) - 2.0 * b + c;
   if (std::abs(den) < 1e-12) return 0.0;
   return std::clamp(0.5 * (double(a) - c) / den, -0.5, 0.5);
+}
+
+cv::Point2d EyeLineBand::to_frame(cv::Point2d uv) const {
+  return anchor_px + (along * (uv.x - anchor_band.x) + across() * (uv.y - anchor_band.y)) * (1.0 / scale);
+}
+
+bool EyeLineBand::inside(cv::Size frame) const {
+  for (double u : {0.0, double(size.width - 1)})
+    for (double v : {0.0, double(size.height - 1)}) {
+      const cv::Point2d p = to_frame({u, v});
+      if (p.x < 0 || p.y < 0 || p.x > frame.width - 1 || p.y > frame.height - 1) return false;
+    }
+  return true;
+}
+
+cv::Rect EyeLineBand::source_rect(cv::Size frame) const {
+  std::vector<cv::Point2f> box;
+  for (double u : {0.0, double(size.width)})
+    for (double v : {0.0, double(size.height)}) box.emplace_back(to_frame({u, v}));
+  return (cv::boundingRect(box) + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, frame.width, frame.height);
+}
+
+cv::Mat EyeLineBand::resample(const cv::Mat& src, cv::Point o) const {
+  const cv::Point2d c = across();
+  // dst (u, v) -> src = anchor + along·(u − anchor_band.x)/scale + across·(v − anchor_band.y)/scale − o.
+  const cv::Mat m = (cv::Mat_<double>(2, 3) << along.x / scale, c.x / scale,
+                     anchor_px.x - (along.x * anchor_band.x + c.x * anchor_band.y) / scale - o.x, along.y / scale,
+                     c.y / scale, anchor_px.y - (along.y * anchor_band.x + c.y * anchor_band.y) / scale - o.y);
+  cv::Mat band;
+  cv::warpAffine(src, band, m, size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
+  return band;
 }
 
 cv::Mat cut_patch(const cv::Mat& bgr, cv::Point2d c, double k, cv::Size size) {
@@ -288,24 +320,15 @@ std::optional<double> eye_opening_shift(const cv::Mat& bgr, const SkinModel& ski
   const double an = cv::norm(a);
   if (!(an > 0)) return std::nullopt;
   a *= 1.0 / an;
-  const cv::Point2d across(-a.y, a.x);
   const double k = s.working_es_px / es;
   const int half_w = std::max(2, int(std::lround(s.half_length_per_es * s.working_es_px)));
   const int half_h = std::max(1, int(std::lround(s.half_height_per_es * s.working_es_px)));
   // The threshold is read on a taller band (lids, skin above and below) than the columns.
   const int half_h_thr = std::max(half_h + 2, int(std::lround(s.threshold_half_height_per_es * s.working_es_px)));
-  const cv::Size size(2 * half_w + 1, 2 * half_h_thr + 1);
+  const EyeLineBand frame{iris, a, k, cv::Point2d(half_w, half_h_thr), cv::Size(2 * half_w + 1, 2 * half_h_thr + 1)};
   // The band's corners must lie in the frame: a replicated border would read as skin or not.
-  for (int cu : {-half_w, half_w})
-    for (int cv_ : {-half_h_thr, half_h_thr}) {
-      const cv::Point2d p = iris + (a * cu + across * cv_) * (1.0 / k);
-      if (p.x < 0 || p.y < 0 || p.x > bgr.cols - 1 || p.y > bgr.rows - 1) return std::nullopt;
-    }
-  // dst (u, v) -> src = iris + a·(u − half_w)/k + across·(v − half_h_thr)/k.
-  const cv::Mat m = (cv::Mat_<double>(2, 3) << a.x / k, across.x / k, iris.x - (a.x * half_w + across.x * half_h_thr) / k,
-                     a.y / k, across.y / k, iris.y - (a.y * half_w + across.y * half_h_thr) / k);
-  cv::Mat band;
-  cv::warpAffine(bgr, band, m, size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
+  if (!frame.inside(bgr.size())) return std::nullopt;
+  const cv::Mat band = frame.resample(bgr);
   // Each pixel's distance to the actor's skin; split by Otsu into skin and not-skin, so
   // the split follows the light on this eye rather than the sample's fixed spread.
   cv::Mat dist(band.size(), CV_8U);

@@ -7,6 +7,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "faceover/tracker/eyes.h"
+
 namespace faceover::tracker {
 
 bool lyons_inside_mouth(int r, int g, int b) {
@@ -52,25 +54,16 @@ LipCorners find_lip_corners(const cv::Mat& bgr, cv::Point2d right_eye, cv::Point
   const cv::Point2d bridge = 0.5 * (left_eye + right_eye);
   const int w = std::max(8, int(std::lround((s.along_max - s.along_min) * s.px_per_es)));
   const int h = std::max(4, int(std::lround((s.below_max - s.below_min) * s.px_per_es)));
-  // Band pixel (u, v) ← frame bridge + along·(along_min + u/k)·es + across·(below_min + v/k)·es.
-  const double step = es / s.px_per_es;
-  const cv::Point2d origin = bridge + (along * s.along_min + across * s.below_min) * es;
-  const cv::Matx23d band_to_frame(along.x * step, across.x * step, origin.x, along.y * step, across.y * step, origin.y);
-  // Only the band's bounding box is converted to grey (a 1080p frame's whole grey image
-  // would cost more than the rest of this stage).
-  std::vector<cv::Point2f> box;
-  for (const cv::Point2d uv : {cv::Point2d(0, 0), cv::Point2d(w, 0), cv::Point2d(0, h), cv::Point2d(w, h)})
-    box.emplace_back(float(band_to_frame(0, 0) * uv.x + band_to_frame(0, 1) * uv.y + band_to_frame(0, 2)),
-                     float(band_to_frame(1, 0) * uv.x + band_to_frame(1, 1) * uv.y + band_to_frame(1, 2)));
-  const cv::Rect roi = (cv::boundingRect(box) + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, bgr.cols, bgr.rows);
+  // Band pixel (0, 0) is along_min ES across the bridge and below_min ES below it.
+  const EyeLineBand frame{bridge + (along * s.along_min + across * s.below_min) * es, along, s.px_per_es / es, {},
+                          cv::Size(w, h)};
+  // Only the band's source is converted to grey (a 1080p frame's whole grey image would
+  // cost more than the rest of this stage).
+  const cv::Rect roi = frame.source_rect(bgr.size());
   if (roi.width < 2 || roi.height < 2) return out;
-  cv::Matx23d band_to_roi = band_to_frame;
-  band_to_roi(0, 2) -= roi.x;
-  band_to_roi(1, 2) -= roi.y;
-  cv::Mat grey, band;
+  cv::Mat grey;
   cv::cvtColor(bgr(roi), grey, cv::COLOR_BGR2GRAY);
-  cv::warpAffine(grey, band, cv::Mat(band_to_roi), {w, h}, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
-                 cv::BORDER_REPLICATE);
+  cv::Mat band = frame.resample(grey, roi.tl());
   band.convertTo(band, CV_32F);
   if (s.blur_px > 0) cv::GaussianBlur(band, band, {0, 0}, s.blur_px);
   // Per column: the median grey (the skin's level there) — the band is mostly skin.
@@ -125,13 +118,9 @@ LipCorners find_lip_corners(const cv::Mat& bgr, cv::Point2d right_eye, cv::Point
     ends[side] = last + dir * t;
     end_rows[side] = row;
   }
-  const auto to_frame = [&](double u, double v) {
-    return cv::Point2d(band_to_frame(0, 0) * u + band_to_frame(0, 1) * v + band_to_frame(0, 2),
-                       band_to_frame(1, 0) * u + band_to_frame(1, 1) * v + band_to_frame(1, 2));
-  };
   out.found = true;
-  out.right_px = to_frame(ends[0], end_rows[0]);
-  out.left_px = to_frame(ends[1], end_rows[1]);
+  out.right_px = frame.to_frame({ends[0], double(end_rows[0])});
+  out.left_px = frame.to_frame({ends[1], double(end_rows[1])});
   out.width = (ends[1] - ends[0]) / s.px_per_es;
   return out;
 }

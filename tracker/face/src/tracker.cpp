@@ -17,7 +17,7 @@ double us_since(Clock::time_point t0) {
 constexpr int kFacs[kActionUnitCount] = {2, 4, 6, 9, 12, 16, 20, 26};
 // Wrinkle detector index (profile.h order: AU2, AU4, AU9, AU12, AU6) → Observation::aus index.
 constexpr std::size_t kDetectorAu[kWrinkleDetectorCount] = {0, 1, 3, 4, 2};
-constexpr std::size_t kAu12 = 4;  // Observation::aus' index of AU12
+constexpr std::size_t kAu12 = au_index(ActionUnit::Au12);
 
 cv::Rect clip(cv::Rect r, cv::Size s) { return r & cv::Rect(0, 0, s.width, s.height); }
 
@@ -420,8 +420,8 @@ void FaceTracker::measure(const cv::Mat& bgr, Observation& obs) {
     const double t4 = obs.brows.au4 ? r.lower_off_per_es : r.lower_on_per_es;
     // A level for the chain's intensity like the mouth AUs': the measure over twice its threshold.
     const auto level = [](double x, double t) { return float(std::clamp(x / (2 * t), 0.0, 1.0)); };
-    obs.aus[0] = {raise, t2, obs.brows.au2 ? 1 : 0, level(raise, r.raise_on_per_es), obs.brows.au2 ? 1.f : 0.f};
-    obs.aus[1] = {-raise, t4, obs.brows.au4 ? 1 : 0, level(-raise, r.lower_on_per_es), obs.brows.au4 ? 1.f : 0.f};
+    obs.aus[au_index(ActionUnit::Au2)] = {raise, t2, obs.brows.au2 ? 1 : 0, level(raise, r.raise_on_per_es), obs.brows.au2 ? 1.f : 0.f};
+    obs.aus[au_index(ActionUnit::Au4)] = {-raise, t4, obs.brows.au4 ? 1 : 0, level(-raise, r.lower_on_per_es), obs.brows.au4 ? 1.f : 0.f};
   }
   obs.timings.wrinkles_us = us_since(t);
 }

@@ -154,6 +154,34 @@ struct EyeCentreSearch {
 cv::Point2d locate_eye_centre(const cv::Mat& bgr, cv::Point2d rough_px, double eye_separation_px,
                               const EyeCentreSearch& search = {});
 
+/// A band of pixels resampled in the eye line's frame, so that roll does not change what
+/// its rows and columns mean: the one sampling the eye-opening search (below), the brows
+/// (brows.h) and the mouth corners (mouth.h) share. Band pixel (u, v) reads the frame at
+///   anchor_px + (along·(u − anchor_band.x) + across()·(v − anchor_band.y)) / scale,
+/// `along` the unit eye line (towards the subject's left eye: image right at roll 0),
+/// across() it turned a quarter (image down at roll 0), `scale` band pixels per frame
+/// pixel. A value; nothing throws.
+struct EyeLineBand {
+  cv::Point2d anchor_px;    ///< the frame point band pixel `anchor_band` reads
+  cv::Point2d along{1, 0};  ///< unit
+  double scale = 1;         ///< band pixels per frame pixel, > 0
+  cv::Point2d anchor_band;  ///< band pixel (u, v), may be fractional
+  cv::Size size;            ///< band pixels
+
+  cv::Point2d across() const { return {-along.y, along.x}; }
+  /// The frame point band pixel `uv` reads.
+  cv::Point2d to_frame(cv::Point2d uv) const;
+  /// Whether the band's four corner pixels lie inside a frame of `frame` pixels: where a
+  /// caller must not read a replicated border as image content.
+  bool inside(cv::Size frame) const;
+  /// The frame pixels the band reads (the bounding box of its extent, one pixel wider each
+  /// side), clipped to the frame: what a caller converts (to grey, say) before resample().
+  cv::Rect source_rect(cv::Size frame) const;
+  /// The band, bilinear (cv::warpAffine), border replicated, of `src`'s type. `src` is the
+  /// frame, or the part of it whose top-left pixel is `src_origin_px` (source_rect()).
+  cv::Mat resample(const cv::Mat& src, cv::Point src_origin_px = {}) const;
+};
+
 /// Where eye_opening_shift() looks, in eye separations, in the eye line's frame.
 struct EyeOpeningSearch {
   double half_length_per_es = 0.42;  ///< along the eye line each side of the iris: half an opening (~0.25 ES) + gaze

@@ -38,6 +38,8 @@ namespace faceover::tracker {
 /// The action units the tracker reports, in Observation::aus order.
 enum class ActionUnit : uint32_t { Au2 = 1, Au4, Au6, Au9, Au12, Au16, Au20, Au26 };
 inline constexpr std::size_t kActionUnitCount = 8;
+/// Observation::aus' index of `a`.
+constexpr std::size_t au_index(ActionUnit a) { return static_cast<std::size_t>(a) - 1; }
 /// FACS number of the AU at Observation::aus[i]: 2, 4, 6, 9, 12, 16, 20, 26.
 int facs_number(std::size_t index);
 
@@ -104,7 +106,7 @@ struct Observation {
   BrowReading brows;                ///< BrowCue::Position's reading (measured = false otherwise)
   cv::Mat mouth_outline;            ///< Fig. 7 outline over regions.mouth (CV_8UC1), may be empty
   LipCorners lip_corners;           ///< the mouth corners, read only with Au12Source::LipCorners (AU12 is read from them)
-  const AuReading& au(ActionUnit a) const { return aus[static_cast<std::size_t>(a) - 1]; }
+  const AuReading& au(ActionUnit a) const { return aus[au_index(a)]; }
 };
 
 /// What to do when the eyes are lost.
