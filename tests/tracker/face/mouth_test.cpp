@@ -130,6 +130,18 @@ TEST(MouthCalibration, HysteresisDoesNotFlickerAtOneThreshold) {
   for (std::size_t i = 0; i < std::size(levels); ++i) EXPECT_EQ(h.push(levels[i]), expect[i]) << i;
 }
 
+TEST(MouthCalibration, NewThresholdsKeepTheHysteresisState) {
+  Hysteresis h(0.25, 0.22);
+  EXPECT_FALSE(h.push(0.12));
+  h.set_thresholds(0.07, 0.04);
+  EXPECT_TRUE(h.push(0.12));
+  h.set_thresholds(0.10, 0.05);
+  EXPECT_TRUE(h.on());           // on stays on until the level falls below the new off
+  EXPECT_TRUE(h.push(0.06));
+  EXPECT_FALSE(h.push(0.049));
+  EXPECT_FALSE(h.push(0.09));
+}
+
 // The drawn lips (synthetic_face.h) are darker than the skin; their corners are known.
 LipCorners corners_of(const testing::DrawnFace& f) { return find_lip_corners(f.draw(), f.right_eye(), f.left_eye()); }
 

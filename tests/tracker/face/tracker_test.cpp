@@ -495,6 +495,64 @@ TEST(Au12FromLipCorners, AWiderMouthIsAU12WithoutAU6AndThePapersSourceTiesThem) 
   }
 }
 
+// MouthNeutral::Lowest (issue 12 session 12, the default): a tracker that calibrates AU26
+// on its first frame, and that first frame's mouth is open (12 px = 0.2 ES), derives its
+// thresholds again from the first frame whose mouth is lower, so a later opening of 7 px
+// (0.12 ES, under the first frame's open threshold 0.25) is AU26; MouthNeutral::First keeps
+// the first frame's; a profile's calibration (an operator's) is never revised.
+TEST(MouthNeutral, AnOpenFirstMouthIsRevisedDownByTheFirstClosedOneButNeverAProfiles) {
+  testing::DrawnFace closed, wide = closed, ajar = closed;
+  wide.mouth_open_height = 12;
+  ajar.mouth_open_height = 7;
+  ActorProfile p;
+  p.templates = cut_actor_templates(closed.draw(), closed.left_eye(), closed.right_eye(), TrackerConfig{});
+  ASSERT_TRUE(p.templates.valid());
+  EXPECT_EQ(TrackerConfig{}.mouth_neutral, MouthNeutral::Lowest);
+  TrackerConfig first;
+  set_option(first, "mouth_neutral", "first");
+  EXPECT_EQ(first.mouth_neutral, MouthNeutral::First);
+  EXPECT_THROW(set_option(first, "mouth_neutral", "median"), faceover::Error);
+  FaceTracker lowest_t(TrackerConfig{}, p), first_t(first, p);
+  const MouthCalibrationRule rule{};
+  double wide_h = 0, ajar_h = 0;
+  for (FaceTracker* t : {&lowest_t, &first_t}) {
+    const Observation o = t->track(wide.draw(), 0);
+    ASSERT_TRUE(o.found);
+    wide_h = o.mouth_height;
+    EXPECT_EQ(o.au(ActionUnit::Au26).state, 0);  // the neutral frame is taken as closed
+    EXPECT_NEAR(t->profile().mouth.open_height, calibrate_mouth(wide_h, rule).open_height, 1e-12);
+  }
+  ASSERT_GT(wide_h, 0.15);
+  for (FaceTracker* t : {&lowest_t, &first_t}) {
+    const Observation o = t->track(closed.draw(), 0);
+    ASSERT_TRUE(o.found);
+    EXPECT_LT(o.mouth_height, 0.05);
+    EXPECT_EQ(o.au(ActionUnit::Au26).state, 0);
+  }
+  // Lowest now has the closed mouth's thresholds, First still the open one's.
+  EXPECT_NEAR(lowest_t.profile().mouth.neutral_height, lowest_t.track(closed.draw(), 0).mouth_height, 1e-12);
+  EXPECT_NEAR(lowest_t.profile().mouth.open_height, rule.min_open, 1e-12);
+  EXPECT_NEAR(first_t.profile().mouth.neutral_height, wide_h, 1e-12);
+  const Observation a_lowest = lowest_t.track(ajar.draw(), 0), a_first = first_t.track(ajar.draw(), 0);
+  ASSERT_TRUE(a_lowest.found && a_first.found);
+  ajar_h = a_lowest.mouth_height;
+  ASSERT_GT(ajar_h, rule.min_open);
+  ASSERT_LT(ajar_h, calibrate_mouth(wide_h, rule).open_height);
+  EXPECT_EQ(a_lowest.au(ActionUnit::Au26).state, 1);
+  EXPECT_EQ(a_first.au(ActionUnit::Au26).state, 0);
+  // The operator's calibration, from a profile, stays as it is whatever the mouth does.
+  ActorProfile with_mouth = p;
+  with_mouth.mouth = {wide_h, calibrate_mouth(wide_h, rule).open_height, calibrate_mouth(wide_h, rule).close_height};
+  FaceTracker from_profile(TrackerConfig{}, with_mouth);
+  for (const testing::DrawnFace* f : {&wide, &closed, &ajar}) {
+    const Observation o = from_profile.track(f->draw(), 0);
+    ASSERT_TRUE(o.found);
+    EXPECT_EQ(o.au(ActionUnit::Au26).state, 0);
+  }
+  EXPECT_DOUBLE_EQ(from_profile.profile().mouth.neutral_height, wide_h);
+  EXPECT_DOUBLE_EQ(from_profile.profile().mouth.open_height, with_mouth.mouth.open_height);
+}
+
 TEST(CylinderYaw, TheTrackersYawIsTheCylinderReadingOfItsDeltaAndMovingIsNotTurning) {
   testing::DrawnFace face;
   ActorProfile p;

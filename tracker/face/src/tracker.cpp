@@ -90,6 +90,10 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
     if (value == "fixed") c.mouth_open = MouthOpen::Fixed;
     else if (value == "calibrated") c.mouth_open = MouthOpen::Calibrated;
     else bad();
+  } else if (key == "mouth_neutral") {
+    if (value == "first") c.mouth_neutral = MouthNeutral::First;
+    else if (value == "lowest") c.mouth_neutral = MouthNeutral::Lowest;
+    else bad();
   } else if (key == "nose_depth") {
     c.nose_depth_per_es = number();
     if (!(c.nose_depth_per_es > 0)) bad();
@@ -130,7 +134,7 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
     c.normalise_illumination = flag();
   } else {
     throw faceover::Error("unknown tracker option '" + key +
-                          "' (eye_centres, recovery_eye_centres, eye_refine, eye_subpixel, face_box_eyes, pose, recovery, mouth_open, mouth_margin, nose_depth, eye_offset, eye_opening, eye_report, eye_refine_reach, eye_refine_down, au12, lip_corner_pull, brows, wrinkle_illum)");
+                          "' (eye_centres, recovery_eye_centres, eye_refine, eye_subpixel, face_box_eyes, pose, recovery, mouth_open, mouth_neutral, mouth_margin, nose_depth, eye_offset, eye_opening, eye_report, eye_refine_reach, eye_refine_down, au12, lip_corner_pull, brows, wrinkle_illum)");
   }
 }
 
@@ -370,7 +374,13 @@ void FaceTracker::measure(const cv::Mat& bgr, Observation& obs) {
       // The neutral frame: its mouth is taken as closed.
       const auto t = calibrate_mouth(m.height, config_.mouth_calibration);
       mouth_cal_ = {m.height, t.open_height, t.close_height};
+      mouth_cal_own_ = true;
       au26_ = Hysteresis(t.open_height, t.close_height);
+    } else if (mouth_cal_own_ && config_.mouth_neutral == MouthNeutral::Lowest && m.height < mouth_cal_.neutral_height) {
+      // More closed than the neutral frame's mouth: that one was open.
+      const auto t = calibrate_mouth(m.height, config_.mouth_calibration);
+      mouth_cal_ = {m.height, t.open_height, t.close_height};
+      au26_.set_thresholds(t.open_height, t.close_height);
     }
     const bool open = au26_.push(m.height);
     // The level the chain takes stays the measured height's ramp; only the 0/1 state is calibrated.

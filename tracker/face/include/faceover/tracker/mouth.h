@@ -75,6 +75,11 @@ class Hysteresis {
     return on_;
   }
   bool on() const { return on_; }
+  /// New thresholds from the next push on; the state is kept.
+  void set_thresholds(double on_at, double off_below) {
+    on_at_ = on_at;
+    off_below_ = off_below;
+  }
 
  private:
   double on_at_, off_below_;

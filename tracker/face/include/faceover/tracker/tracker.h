@@ -138,6 +138,19 @@ enum class MouthOpen : uint32_t {
   Calibrated,   ///< per-actor thresholds from the neutral frame (calibrate_mouth), with hysteresis
 };
 
+/// Which closed-mouth height MouthOpen::Calibrated's thresholds are derived from, when the
+/// tracker calibrates itself (no actor profile with a mouth calibration: a profile's, or an
+/// operator's edit of it, is never revised).
+enum class MouthNeutral : uint32_t {
+  First = 1,  ///< the first tracked frame's height, taken as closed (issue 12 sessions 2–11)
+  /// The lowest height seen so far (issue 12 session 12, the default): a mouth cannot be
+  /// more closed than closed, so a frame below the neutral height shows that the first
+  /// frame's mouth was open (an actor talking when tracking starts), and the thresholds are
+  /// derived again, by the same rule, from that frame's height. It only ever lowers them,
+  /// never below MouthCalibrationRule::min_open.
+  Lowest,
+};
+
 /// Which head-pose estimate fills yaw/pitch and FAPs 48–50 (roll is the eye line in both).
 enum class PoseMethod : uint32_t {
   Paper = 1,    ///< the paper's formulas (pose.h estimate_pose)
@@ -255,6 +268,9 @@ struct TrackerConfig {
   double fused_paper_yaw_gain = 0.11, fused_points_yaw_gain = 0.75, fused_paper_weight = 0.5;
   MouthOpen mouth_open = MouthOpen::Calibrated;
   MouthCalibrationRule mouth_calibration{};
+  /// Since issue 12 session 12: AU26 F1 against the reference's lips-apart on the validation
+  /// clips whose first frame's mouth is open (docs/tracker.md). `mouth_neutral=first|lowest`.
+  MouthNeutral mouth_neutral = MouthNeutral::Lowest;
   /// Lip-corners AU12 since issue 12 session 11: AU12 F1 against the reference's corner
   /// proxy 0.09 → 0.29 mean over the four validation clips with positives, AU6 no longer a copy
   /// of it (docs/tracker.md). `au12=corners|crows`.
@@ -269,7 +285,7 @@ struct TrackerConfig {
 /// Sets one TrackerConfig field by name from text, for command lines and tools:
 /// `eye_centres` = darkest|gradient, `face_box_eyes` = 0|1, `eye_refine` = 0|1, `eye_subpixel` = 0|1 (the per-frame
 /// refinement's EyeCentreSearch::subpixel), `pose` = paper|points|points_pitch|fused|cylinder,
-/// `recovery` = widen|cascade, `recovery_eye_centres` = darkest|gradient, `mouth_open` = fixed|calibrated, `mouth_margin` = <ES>,
+/// `recovery` = widen|cascade, `recovery_eye_centres` = darkest|gradient, `mouth_open` = fixed|calibrated, `mouth_neutral` = first|lowest, `mouth_margin` = <ES>,
 /// `nose_depth` = <ES>, `eye_offset` = <ES>, `eye_opening` = 0|1, `eye_report` = iris|match|mean, `eye_refine_reach` = <ES> (the
 /// per-frame refinement's reach across the eye line, ±0.75× that up and down; 0 < r ≤ 0.5),
 /// `eye_refine_down` = <ES> (its reach below the matched eye alone, 0…0.5), `au12` = corners|crows,
@@ -345,6 +361,7 @@ class FaceTracker {
   cv::Point2d nose_offset_es_;      ///< last nose position in the eye frame (along, across), ES
   std::optional<HeadPose> last_point_pose_;
   MouthCalibration mouth_cal_;
+  bool mouth_cal_own_ = false;      ///< mouth_cal_ is this tracker's own (not a profile's): MouthNeutral::Lowest may lower it
   Hysteresis au26_;
   LipCornerCalibration lip_cal_;
   WrinkleDetector au12_corners_;
