@@ -98,6 +98,7 @@ ReferenceFrame measure(const Landmarks& l, cv::Size frame_size) {
   for (int i = 17; i <= 26; ++i) brow += (l[size_t(i)] - eye_mid).dot(up);
   out.brow_height = brow / 10.0 / out.eye_separation_px;
   out.mouth_width = cv::norm(l[54] - l[48]) / out.eye_separation_px;
+  out.nose_offset = (l[30] - eye_mid).dot(along) / out.eye_separation_px;
   out.eye_opening = (cv::norm(l[37] - l[41]) + cv::norm(l[38] - l[40]) + cv::norm(l[43] - l[47]) +
                      cv::norm(l[44] - l[46])) / 4.0 / out.eye_separation_px;
   out.valid = true;
@@ -312,6 +313,7 @@ ClipScore score_clip(const std::vector<TrackerRow>& tracker, const std::vector<R
   std::map<int, std::vector<const ReferenceRow*>> by_frame;
   for (const auto& r : reference) by_frame[r.frame].push_back(&r);
   std::vector<double> eye_err, roll_err, yaw_t, yaw_r, pitch_t, pitch_r, mouth_t, mouth_r, all_yaw, all_pitch;
+  std::vector<double> nose_cue;  // the reference's nose offset on the frames of yaw_r
   std::vector<double> pitch5_t, pitch5_r, all_pitch5;  // against the reference's pitch without the chin
   int within = 0;
   // The wrinkle AUs need the clip's median face first: keep each reference frame's face and
@@ -359,6 +361,7 @@ ClipScore score_clip(const std::vector<TrackerRow>& tracker, const std::vector<R
     if (ref->pose_valid) {
       yaw_t.push_back(t.yaw_deg);
       yaw_r.push_back(ref->yaw_rad * kDeg);
+      nose_cue.push_back(ref->nose_offset);
       pitch_t.push_back(t.pitch_deg);
       pitch_r.push_back(ref->pitch_rad * kDeg);
     }
@@ -412,6 +415,7 @@ ClipScore score_clip(const std::vector<TrackerRow>& tracker, const std::vector<R
   s.pitch_r = pearson(pitch_t, pitch_r);
   s.mouth_r = pearson(mouth_t, mouth_r);
   s.yaw_gain = slope(yaw_r, yaw_t);
+  s.yaw_nose_ceiling_r = pearson(nose_cue, yaw_r);
   s.pitch_gain = slope(pitch_r, pitch_t);
   s.yaw_range_deg = 0.5 * (percentile(all_yaw, 95) - percentile(all_yaw, 5));
   s.pitch_range_deg = 0.5 * (percentile(all_pitch, 95) - percentile(all_pitch, 5));

@@ -194,7 +194,7 @@ TEST(ReferenceScoring, GainsAreTheSlopesOfTheTrackersAnglesOnTheReferencesAndRTh
     SCOPED_TRACE(chin_follows);
     std::vector<ReferenceRow> ref;
     std::vector<TrackerRow> trk;
-    std::vector<double> ref_pitch, ref_yaw, trk_pitch, trk_yaw;
+    std::vector<double> ref_pitch, ref_yaw, trk_pitch, trk_yaw, nose;
     for (int f = 0; f < 5; ++f) {
       ref.push_back({f, 0, true, posed_generic_face(yaws[f], pitches[f], size, chin_follows * pitches[f])});
       const ReferenceFrame m = measure(ref.back().landmarks, size);
@@ -209,6 +209,7 @@ TEST(ReferenceScoring, GainsAreTheSlopesOfTheTrackersAnglesOnTheReferencesAndRTh
       trk.push_back(t);
       ref_pitch.push_back(m.pitch_rad / kDeg);
       ref_yaw.push_back(m.yaw_rad / kDeg);
+      nose.push_back(m.nose_offset);
       trk_pitch.push_back(t.pitch_deg);
       trk_yaw.push_back(t.yaw_deg);
     }
@@ -218,6 +219,10 @@ TEST(ReferenceScoring, GainsAreTheSlopesOfTheTrackersAnglesOnTheReferencesAndRTh
     EXPECT_NEAR(s.pitch_gain, slope(ref_pitch, trk_pitch), 1e-9);
     EXPECT_NEAR(s.yaw_gain, slope(ref_yaw, trk_yaw), 1e-9);
     EXPECT_NEAR(s.pitch_r, pearson(trk_pitch, ref_pitch), 1e-9);
+    // The reference's own nose offset against its yaw: a rigid generic face turned
+    // ±8° moves its nose tip by its depth × sin(yaw), so the ceiling is all but 1.
+    EXPECT_NEAR(s.yaw_nose_ceiling_r, pearson(nose, ref_yaw), 1e-9);
+    EXPECT_GT(s.yaw_nose_ceiling_r, 0.99);
     // Against the five rigid points: 2 (the slope of 2·p + 1 on p), whatever the chin does.
     EXPECT_NEAR(s.pitch_no_chin_gain, 2.0, 0.02);
     EXPECT_NEAR(s.pitch_no_chin_r, 1.0, 1e-3);
@@ -243,11 +248,18 @@ Landmarks expressive_face(double brow_px, double width_px, double roll_deg = 0) 
   return l;
 }
 
-TEST(ReferenceMeasures, BrowHeightMouthWidthAndEyeOpeningInEyeSeparationsWhateverTheRoll) {
+TEST(ReferenceMeasures, BrowHeightMouthWidthEyeOpeningAndNoseOffsetInEyeSeparationsWhateverTheRoll) {
   for (const double roll : {0.0, 12.0}) {
     SCOPED_TRACE(roll);
     const ReferenceFrame m = measure(expressive_face(18, 40, roll), {400, 300});
     ASSERT_TRUE(m.valid);
+    EXPECT_NEAR(m.nose_offset, 0.0, 1e-9);  // face() puts landmark 30 straight below the eye midpoint
+    // The nose tip 9 px towards the subject's left (the image's right) before the roll.
+    Landmarks turned = expressive_face(18, 40, 0);
+    turned[30] = {139, 160};
+    const cv::Matx23d r = cv::getRotationMatrix2D(cv::Point2f(130, 100), roll, 1.0);
+    for (auto& q : turned) q = {r(0, 0) * q.x + r(0, 1) * q.y + r(0, 2), r(1, 0) * q.x + r(1, 1) * q.y + r(1, 2)};
+    EXPECT_NEAR(measure(turned, {400, 300}).nose_offset, 9.0 / 60, 1e-9);
     EXPECT_NEAR(m.brow_height, 18.0 / 60, 1e-9);
     EXPECT_NEAR(m.mouth_width, 40.0 / 60, 1e-9);
     // Lid gaps |37−41| = |38−40| = 2 · 3 · sin 60° of the hexagon (face()).

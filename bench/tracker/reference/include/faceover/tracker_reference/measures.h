@@ -66,6 +66,10 @@ struct ReferenceFrame {
   double brow_height = 0;     ///< mean height of the brow landmarks 17–26 above the eye line
   double mouth_width = 0;     ///< |54 − 48|, the mouth corners
   double eye_opening = 0;     ///< mean lid gap |37−41|, |38−40|, |43−47|, |44−46|
+  /// The nose tip (landmark 30) from the eye midpoint along the eye line, ES (+ = towards
+  /// the subject's left): the 2-D cue a nose-offset yaw reads. Correlated with the same
+  /// frame's yaw_rad it is the ceiling of any such yaw on a clip (ClipScore::yaw_nose_ceiling_r).
+  double nose_offset = 0;
 };
 inline constexpr double kLipsApartGap = 0.10;
 
@@ -156,6 +160,11 @@ struct ClipScore {
   /// The tracker's pitch against ReferenceFrame::pitch_no_chin_rad (a second reading, not
   /// the bar's): Pearson r, slope, and that reading's (p95 − p5) / 2.
   double pitch_no_chin_r = 0, pitch_no_chin_gain = 0, pitch_no_chin_range_deg = 0;
+  /// Pearson r of the reference's own ReferenceFrame::nose_offset with its yaw, over the
+  /// frames yaw_r is taken on: what a yaw read from the nose's sideways offset could reach
+  /// with the reference's very landmarks (issue 12 session 12, docs/tracker.md "Yaw's
+  /// ceiling on the validation clips"). A property of the clip and the reference, not of the tracker.
+  double yaw_nose_ceiling_r = 0;
   F1 au26;
   /// The tracker's wrinkle AUs against the landmark proxies (AuProxyRule), found frames
   /// and misses alike (a frame the tracker missed counts as a negative), and how often
