@@ -45,6 +45,7 @@ studio_qtest(studio_build_page_test NAME StudioBuild SOURCES build_page_test.cpp
 studio_qtest(studio_calibration_page_test NAME StudioCalibration SOURCES calibration_page_test.cpp
   FUNCTIONS calibrateOnCap12ThenFaceoverTrackUsesTheSameThresholds cameraFailingMidCalibrationKeepsTheCalibration
             otherVersionOrDamagedProfilesAreRefused mouthThresholdWrittenByTheAppChangesTheTrackersAuState
+            au26EditorFollowsTheTrackersLoweredCalibrationUnlessTyped
   LOCKS gvcp_discovery_port)
 studio_qtest(studio_overrides_page_test NAME StudioOverrides SOURCES overrides_page_test.cpp
   FUNCTIONS muteAu26WrittenByTheAppSilencesOpenJawInThePlugin firDelayShownBesideTheSetting

@@ -1,6 +1,7 @@
 // Screen 3, calibration: on the real cap12 footage through a file camera, thresholds and
 // skin tolerance set by the operator, the profile saved and then used by faceover-track
 // with the same thresholds; a camera that fails mid-way; refused profiles.
+#include <QDoubleSpinBox>
 #include <QProcess>
 #include <QtTest>
 
@@ -42,6 +43,7 @@ class CalibrationPageTest : public QObject {
   void cameraFailingMidCalibrationKeepsTheCalibration();
   void otherVersionOrDamagedProfilesAreRefused();
   void mouthThresholdWrittenByTheAppChangesTheTrackersAuState();
+  void au26EditorFollowsTheTrackersLoweredCalibrationUnlessTyped();
 };
 
 void CalibrationPageTest::calibrateOnCap12ThenFaceoverTrackUsesTheSameThresholds() {
@@ -254,6 +256,48 @@ void CalibrationPageTest::mouthThresholdWrittenByTheAppChangesTheTrackersAuState
   // width: far more than at the default threshold.
   QVERIFY2(edited.au20_on > plain.au20_on + edited.found / 10,
            qPrintable(QString("AU20 on %1 (app) vs %2 (default)").arg(edited.au20_on).arg(plain.au20_on)));
+}
+
+// A neutral frame with the lips apart (cap12's frame 116, held for 2 s, then its frames
+// 117–220, where the mouth closes by frame ~130): the tracker lowers its own AU26 thresholds
+// (tracker.h MouthNeutral::Lowest) and the page's AU26 editor follows, so an Apply does not
+// restore the open mouth's; a value the operator has typed there is left alone.
+void CalibrationPageTest::au26EditorFollowsTheTrackersLoweredCalibrationUnlessTyped() {
+  const QString clip = studio_test::scratch("calibration_open_neutral") + "/open_neutral.avi";
+  {
+    cv::VideoCapture in(studio_test::cap12().toStdString());
+    QVERIFY(in.isOpened());
+    cv::Mat frame;
+    for (int f = 0; f <= 116; ++f) QVERIFY(in.read(frame));
+    cv::VideoWriter out(clip.toStdString(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25, frame.size());
+    QVERIFY(out.isOpened());
+    for (int k = 0; k < 50; ++k) out.write(frame);
+    for (int f = 117; f <= 220 && in.read(frame); ++f) out.write(frame);
+  }
+  for (const bool typed : {false, true}) {
+    qInfo("operator typed in AU26's editor: %d", int(typed));
+    TrackingSession session;
+    CalibrationPage page(&session);
+    page.open_camera("file:" + clip, /*pace=*/true);
+    QTRY_VERIFY_WITH_TIMEOUT(page.last_report().calibrated && page.last_report().mouth.valid() &&
+                                 page.mouth_threshold_editor(26)->value() > 0,
+                             60000);
+    const double first_open = page.last_report().mouth.open_height;
+    QVERIFY2(first_open > 0.12, qPrintable(QString("the neutral frame's open threshold %1").arg(first_open)));
+    QCOMPARE(page.mouth_threshold_editor(26)->value(), std::round(first_open * 1000) / 1000);
+    if (typed) page.mouth_threshold_editor(26)->setValue(0.321);  // typed, not applied
+    QTRY_VERIFY_WITH_TIMEOUT(page.last_report().mouth.open_height < first_open - 0.03, 60000);
+    if (typed) {
+      QCOMPARE(page.mouth_threshold_editor(26)->value(), 0.321);
+    } else {
+      const auto shows_the_trackers = [&] {
+        return page.mouth_threshold_editor(26)->value() == std::round(page.last_report().mouth.open_height * 1000) / 1000;
+      };
+      QTRY_VERIFY_WITH_TIMEOUT(shows_the_trackers(), 5000);
+      QVERIFY(page.mouth_threshold_editor(26)->value() < first_open - 0.03);
+    }
+    page.close_camera();
+  }
 }
 
 QTEST_MAIN(CalibrationPageTest)

@@ -177,9 +177,16 @@ void CalibrationPage::apply_detector(int index, double threshold, double c) {
   tell(QString("AU%1: threshold %2, c %3").arg(kDetectorFacs[index]).arg(threshold).arg(c), false);
 }
 
+QDoubleSpinBox* CalibrationPage::mouth_threshold_editor(int facs) {
+  for (size_t i = 0; i < mouth_.size(); ++i)
+    if (kMouthFacs[i] == facs) return mouth_[i];
+  return nullptr;
+}
+
 void CalibrationPage::apply_mouth_threshold(int facs, double threshold) {
   for (size_t i = 0; i < mouth_.size(); ++i)
     if (kMouthFacs[i] == facs) mouth_[i]->setValue(threshold);
+  if (facs == 26) au26_shown_ = mouth_threshold_editor(26)->value();
   session_->set_mouth_threshold(facs, threshold);
   tell(QString("AU%1: threshold %2").arg(facs).arg(threshold), false);
 }
@@ -231,7 +238,14 @@ void CalibrationPage::on_report(const SessionReport& r) {
     mouth_[0]->setValue(r.mouth_aus.pucker_min_aspect);
     mouth_[1]->setValue(r.mouth_aus.stretch_width);
     mouth_[2]->setValue(r.mouth.open_height);
+    au26_shown_ = mouth_[2]->value();
     edits_loaded_ = true;
+  } else if (r.calibrated && edits_loaded_ && r.mouth.valid() && mouth_[2]->value() == au26_shown_) {
+    // The tracker lowered its own AU26 calibration (an open neutral mouth): show what it
+    // now uses, so an Apply does not put the old value back. A value the operator typed
+    // stays.
+    mouth_[2]->setValue(r.mouth.open_height);
+    au26_shown_ = mouth_[2]->value();
   }
 }
 

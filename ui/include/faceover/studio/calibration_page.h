@@ -47,6 +47,10 @@ class CalibrationPage : public QWidget {
   [[nodiscard]] bool last_was_error() const { return line_.last_was_error(); }
   [[nodiscard]] const SessionReport& last_report() const { return last_; }
   ScrollingPlot* au_plot(int index) { return plots_[static_cast<size_t>(index)]; }
+  /// The editor of a mouth AU's threshold (facs 16, 20 or 26), nullptr for another AU.
+  /// AU26's follows the tracker's own calibration when that is lowered after an open
+  /// neutral mouth (tracker.h MouthNeutral::Lowest), unless the operator has typed in it.
+  QDoubleSpinBox* mouth_threshold_editor(int facs);
 
  signals:
   void status(const QString& message);
@@ -68,6 +72,7 @@ class CalibrationPage : public QWidget {
   QDoubleSpinBox* skin_ = nullptr;
   std::array<QDoubleSpinBox*, 3> mouth_{};  ///< AU16, AU20, AU26 (kMouthFacs)
   bool edits_loaded_ = false;
+  double au26_shown_ = -1;  ///< the value this page last put in AU26's editor (as the editor holds it)
   SessionReport last_;
   OperatorLine line_{this, "calibration"};
 };
