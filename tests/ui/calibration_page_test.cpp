@@ -295,6 +295,10 @@ void CalibrationPageTest::au26EditorFollowsTheTrackersLoweredCalibrationUnlessTy
       };
       QTRY_VERIFY_WITH_TIMEOUT(shows_the_trackers(), 5000);
       QVERIFY(page.mouth_threshold_editor(26)->value() < first_open - 0.03);
+      page.resize(1400, 860);
+      page.show();
+      QTRY_VERIFY_WITH_TIMEOUT(page.au_plot(7)->samples(0) > 60, 60000);
+      studio_test::screenshot(&page, "calibration_open_neutral");
     }
     page.close_camera();
   }
