@@ -370,17 +370,14 @@ void FaceTracker::measure(const cv::Mat& bgr, Observation& obs) {
   obs.aus[5] = {aspect, config_.mouth.pucker_min_aspect, int(m.au16), m.au16_intensity, m.au16_intensity};
   obs.aus[6] = {m.width, config_.mouth.stretch_width, int(m.au20), m.au20_intensity, m.au20_intensity};
   if (config_.mouth_open == MouthOpen::Calibrated) {
-    if (!mouth_cal_.valid()) {
-      // The neutral frame: its mouth is taken as closed.
+    // The neutral frame's mouth is taken as closed; a later one more closed than it shows
+    // that it was open (MouthNeutral::Lowest), and only the tracker's own calibration moves.
+    if (!mouth_cal_.valid() ||
+        (mouth_cal_own_ && config_.mouth_neutral == MouthNeutral::Lowest && m.height < mouth_cal_.neutral_height)) {
       const auto t = calibrate_mouth(m.height, config_.mouth_calibration);
       mouth_cal_ = {m.height, t.open_height, t.close_height};
       mouth_cal_own_ = true;
-      au26_ = Hysteresis(t.open_height, t.close_height);
-    } else if (mouth_cal_own_ && config_.mouth_neutral == MouthNeutral::Lowest && m.height < mouth_cal_.neutral_height) {
-      // More closed than the neutral frame's mouth: that one was open.
-      const auto t = calibrate_mouth(m.height, config_.mouth_calibration);
-      mouth_cal_ = {m.height, t.open_height, t.close_height};
-      au26_.set_thresholds(t.open_height, t.close_height);
+      au26_.set_thresholds(t.open_height, t.close_height);  // still off on the neutral frame
     }
     const bool open = au26_.push(m.height);
     // The level the chain takes stays the measured height's ramp; only the 0/1 state is calibrated.
