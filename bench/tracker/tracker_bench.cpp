@@ -96,6 +96,14 @@ void BM_TrackEyeOpening(benchmark::State& state) {
 
 // Cold start: a fresh tracker (cascades already loaded) on one frame: Haar face + eyes,
 // template cut, then the first frame's measurements.
+// The default with the paper's upright eye search (eye_roll_follow=0): what following the
+// eye line costs (issue 12 session 13).
+void BM_TrackUprightEyes(benchmark::State& state) {
+  faceover::tracker::TrackerConfig cfg;
+  cfg.eye_roll_follow = false;
+  track_steady(state, cfg);
+}
+
 void BM_ColdStart(benchmark::State& state) {
   const auto& frames = frames_at(int(state.range(0)), int(state.range(1)));
   if (frames.empty()) {
@@ -132,6 +140,7 @@ void BM_TrackPaperConfig(benchmark::State& state) {
   cfg.refine_eyes_every_frame = false;
   cfg.pose = faceover::tracker::PoseMethod::Paper;
   cfg.mouth_open = faceover::tracker::MouthOpen::Fixed;
+  cfg.eye_roll_follow = false;
   cfg.eye_opening_offset_per_es = 0;
   FaceTracker tracker(cfg);
   for (const auto& f : frames) tracker.track(f, 0);
@@ -205,6 +214,7 @@ void BM_LipCorners(benchmark::State& state) {
 #define SIZES ->Args({640, 480})->Args({1280, 720})->Args({1920, 1080})->Unit(benchmark::kMicrosecond)
 BENCHMARK(BM_Track) SIZES->MinTime(1.0);
 BENCHMARK(BM_TrackEyeOpening) SIZES->MinTime(1.0);
+BENCHMARK(BM_TrackUprightEyes) SIZES->MinTime(1.0);
 BENCHMARK(BM_TrackPaperConfig) SIZES->MinTime(1.0);
 BENCHMARK(BM_FrameCopy) SIZES->MinTime(0.5);
 BENCHMARK(BM_ColdStart) SIZES->Iterations(30);

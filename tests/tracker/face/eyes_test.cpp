@@ -1,6 +1,7 @@
 #include "faceover/tracker/eyes.h"
 
 #include <cmath>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -118,6 +119,103 @@ TEST(EyeMatching, RollOfARotatedDrawnFaceHasTheRotationsSign) {
     f.right_eye_px = best->right.centre_px;
     EXPECT_NEAR(roll_rad(f), deg * M_PI / 180.0, 2.0 * M_PI / 180.0) << deg;
   }
+}
+
+// Beyond the paper (TrackerConfig::eye_roll_follow): a patch cut in the eye line's frame
+// of a face rolled 25° is the upright patch of the same face level, and far from the
+// upright cut of the rolled eye.
+TEST(EyeMatching, ALevelCutOfARolledEyeIsTheUprightCutOfTheLevelEye) {
+  DrawnFace face;
+  const EyeTemplates level = cut_eye_templates(face.draw(), face.left_eye(), face.right_eye(), 40.0);
+  face.roll_deg = 25;
+  const cv::Mat rolled = face.draw();
+  const EyeTemplates turned = cut_eye_templates(rolled, face.left_eye(), face.right_eye(), 40.0, 0.6, 0.4, true);
+  const EyeTemplates upright = cut_eye_templates(rolled, face.left_eye(), face.right_eye(), 40.0);
+  ASSERT_TRUE(level.valid() && turned.valid() && upright.valid());
+  ASSERT_EQ(turned.left.size(), level.left.size());
+  auto mean_abs = [](const cv::Mat& a, const cv::Mat& b) {
+    cv::Mat d;
+    cv::absdiff(a, b, d);
+    return cv::mean(d)[0];
+  };
+  for (auto [t, l, u] : {std::tuple{&turned.left, &level.left, &upright.left}, std::tuple{&turned.right, &level.right, &upright.right}}) {
+    EXPECT_LT(mean_abs(*t, *l), 6.0);           // grey levels: resampling twice, anti-aliased edges
+    EXPECT_GT(mean_abs(*u, *l), 3 * mean_abs(*t, *l));
+  }
+  // The angle's sign: the drawn roll turns the face counter-clockwise on screen, so its eye
+  // line rises to the image's right (angle −25°); cutting at +25° doubles the turn instead.
+  const cv::Mat wrong = cut_patch(rolled, face.left_eye(), 40.0 / 60.0, level.left.size(), 25 * M_PI / 180.0);
+  EXPECT_GT(mean_abs(wrong, level.left), 3 * mean_abs(turned.left, level.left));
+  // Angle 0 is the upright cut, pixel for pixel.
+  EXPECT_EQ(cv::countNonZero(cut_patch(rolled, face.left_eye(), 40.0 / 60.0, level.left.size(), 0.0) != upright.left), 0);
+}
+
+// A search turned by the eye line's angle finds the eyes of a face rolled 25° with
+// templates cut level, to the pixel, and matches them better than the upright search.
+TEST(EyeMatching, ASearchTurnedByTheEyeLineFindsARolledFacesEyesWithLevelTemplates) {
+  DrawnFace face;
+  const EyeTemplates t = cut_eye_templates(face.draw(), face.left_eye(), face.right_eye(), 40.0);
+  face.roll_deg = 25;
+  face.head_centre += cv::Point2d(6, -3);
+  const cv::Mat img = face.draw();
+  const double angle = std::atan2(face.left_eye().y - face.right_eye().y, face.left_eye().x - face.right_eye().x);
+  EXPECT_NEAR(angle, -25 * M_PI / 180.0, 1e-9);
+  const cv::Rect window(100, 60, 200, 150);
+  std::vector<EyeCandidate> lefts, rights, up_lefts, up_rights;
+  match_eyes(img, t, {window, 40.0 / 60.0, 4, 0.3, true, angle}, lefts, rights);
+  match_eyes(img, t, {window, 40.0 / 60.0, 4, 0.3, true}, up_lefts, up_rights);
+  ASSERT_FALSE(lefts.empty() || rights.empty() || up_lefts.empty() || up_rights.empty());
+  // The drawn eyes are alike, so each template also matches the other eye: the pair decides.
+  PairScoring s;
+  s.expected_separation_px = 60;
+  s.expected_angle_rad = angle;
+  const auto best = best_pair(lefts, rights, [](cv::Point2d, cv::Point2d) { return 1.0; }, s);
+  ASSERT_TRUE(best);
+  EXPECT_NEAR(best->left.centre_px.x, face.left_eye().x, 1.0);
+  EXPECT_NEAR(best->left.centre_px.y, face.left_eye().y, 1.0);
+  EXPECT_NEAR(best->right.centre_px.x, face.right_eye().x, 1.0);
+  EXPECT_NEAR(best->right.centre_px.y, face.right_eye().y, 1.0);
+  EXPECT_GT(best->left.quality, 0.9);
+  // Upright, the same eyes match worse (the upright pair's best at each true eye).
+  auto at = [](const std::vector<EyeCandidate>& cs, cv::Point2d p) {
+    double q = -1;
+    for (const auto& c : cs)
+      if (cv::norm(c.centre_px - p) < 3) q = std::max(q, c.quality);
+    return q;
+  };
+  EXPECT_GT(best->left.quality, at(up_lefts, face.left_eye()) + 0.05);
+  EXPECT_GT(best->right.quality, at(up_rights, face.right_eye()) + 0.05);
+}
+
+// The pair's slope is read from the expected eye line: a pair at the expected 20° scores
+// as a level pair does against a level line, and one at 35° (over the paper's 0.5 slope
+// against the image) is possible against a 30° line. By hand as in the first test.
+TEST(PairScoring, TheSlopeIsReadFromTheExpectedEyeLine) {
+  PairScoring s;
+  s.expected_separation_px = 60;
+  auto pair_at = [](double deg) {
+    const double a = deg * M_PI / 180.0;
+    return std::pair{cand(200 + 60 * std::cos(a), 150 + 60 * std::sin(a), 0.9), cand(200, 150, 0.9)};
+  };
+  const auto [l20, r20] = pair_at(20);
+  const auto level_line = score_pair(l20, r20, 1.0, s);
+  ASSERT_TRUE(level_line);
+  EXPECT_NEAR(*level_line, 0.9 - 1.5 * std::sin(20 * M_PI / 180.0) + 0.5, 1e-9);
+  s.expected_angle_rad = 20 * M_PI / 180.0;
+  const auto followed = score_pair(l20, r20, 1.0, s);
+  ASSERT_TRUE(followed);
+  EXPECT_NEAR(*followed, 1.4, 1e-9);
+  const auto [l35, r35] = pair_at(35);
+  s.expected_angle_rad = 0;
+  EXPECT_FALSE(score_pair(l35, r35, 1.0, s));  // tan 35° = 0.70 > 0.5
+  s.expected_angle_rad = 30 * M_PI / 180.0;
+  const auto near_line = score_pair(l35, r35, 1.0, s);
+  ASSERT_TRUE(near_line);
+  EXPECT_NEAR(*near_line, 0.9 - 1.5 * std::sin(5 * M_PI / 180.0) + 0.5, 1e-9);
+  // Ahead along the line: a left eye at −80° from the right one is to the image's right of
+  // it, but behind it along a 30° line: no pair.
+  const double a = -80 * M_PI / 180.0;
+  EXPECT_FALSE(score_pair(cand(200 + 60 * std::cos(a), 150 + 60 * std::sin(a), 0.9), cand(200, 150, 0.9), 1.0, s));
 }
 
 TEST(EyeMatching, BadInputGivesNoCandidates) {

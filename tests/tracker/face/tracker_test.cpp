@@ -607,6 +607,49 @@ TEST(CylinderYaw, TheTrackersYawIsTheCylinderReadingOfItsDeltaAndMovingIsNotTurn
   EXPECT_NEAR(m.yaw_rad, 0.0, 0.03);
 }
 
+// eye_roll_follow (issue 12 session 13, the default): a drawn head rolling 3° a frame to
+// 36° and back, tracked from a profile's templates cut level, reports its roll to within
+// 1° on every frame (MPEG-4 roll: the drawn counter-clockwise turn). The paper's upright
+// templates and level pair scoring (eye_roll_follow=0) lose the head once the roll passes
+// the 0.5 slope its pair test allows against the image (26.6°).
+TEST(EyeRollFollow, ARollingHeadIsTrackedAtItsRollPastWhereThePapersSearchLosesIt) {
+  EXPECT_TRUE(TrackerConfig{}.eye_roll_follow);
+  testing::DrawnFace face;
+  face.size = {480, 400};
+  face.head_centre = {240, 200};
+  ActorProfile p;
+  p.templates = cut_actor_templates(face.draw(), face.left_eye(), face.right_eye(), TrackerConfig{});
+  ASSERT_TRUE(p.templates.valid());
+  TrackerConfig paper_cfg;
+  set_option(paper_cfg, "eye_roll_follow", "0");
+  EXPECT_FALSE(paper_cfg.eye_roll_follow);
+  EXPECT_THROW(set_option(paper_cfg, "eye_roll_follow", "yes"), faceover::Error);
+  FaceTracker follow(TrackerConfig{}, p), paper(paper_cfg, p);
+  std::vector<double> rolls;
+  for (int d = 0; d <= 36; d += 3) rolls.push_back(d);
+  for (int d = 33; d >= 0; d -= 3) rolls.push_back(d);
+  double worst_follow = 0;
+  int paper_found = 0, paper_found_past_slope = 0;
+  for (double deg : rolls) {
+    testing::DrawnFace f = face;
+    f.roll_deg = deg;
+    const cv::Mat img = f.draw();
+    const Observation o = follow.track(img, 0);
+    ASSERT_TRUE(o.found) << deg;
+    worst_follow = std::max(worst_follow, std::abs(o.roll_rad * 180 / M_PI - deg));
+    EXPECT_NEAR(o.left_iris_px.x, f.left_eye().x, 1.5) << deg;
+    EXPECT_NEAR(o.left_iris_px.y, f.left_eye().y, 1.5) << deg;
+    const Observation q = paper.track(img, 0);
+    if (q.found) {
+      ++paper_found;
+      if (deg > 27) ++paper_found_past_slope;
+    }
+  }
+  EXPECT_LT(worst_follow, 1.0);
+  EXPECT_LT(paper_found, int(rolls.size()));
+  EXPECT_EQ(paper_found_past_slope, 0);
+}
+
 // BrowCue::Position (issue 12, not default): on a drawn face tracked from a profile's
 // templates, AU2 fires when the brows are raised 4 px (0.067 ES) and AU4 when they are
 // lowered 3 px (0.05 ES), each against the first frame; the face moved and rolled without

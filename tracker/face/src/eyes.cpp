@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
@@ -59,19 +60,25 @@ cv::Mat EyeLineBand::resample(const cv::Mat& src, cv::Point o) const {
   return band;
 }
 
-cv::Mat cut_patch(const cv::Mat& bgr, cv::Point2d c, double k, cv::Size size) {
+cv::Mat cut_patch(const cv::Mat& bgr, cv::Point2d c, double k, cv::Size size, double angle) {
   if (bgr.empty() || bgr.type() != CV_8UC3 || !(k > 0) || size.width <= 0 || size.height <= 0) return {};
   const int tw = size.width, th = size.height;
-  // Source rectangle a little larger than the patch, resized, then the exact patch.
-  const double half_w = (tw / 2.0 + 2) / k, half_h = (th / 2.0 + 2) / k;
+  // Source rectangle a little larger than the patch (turned, its bounding box), resized,
+  // then the exact patch.
+  const double ca = std::cos(angle), sa = std::sin(angle);
+  const double half_w = ((std::abs(ca) * tw + std::abs(sa) * th) / 2.0 + 2) / k;
+  const double half_h = ((std::abs(sa) * tw + std::abs(ca) * th) / 2.0 + 2) / k;
   const cv::Rect src(int(std::floor(c.x - half_w)), int(std::floor(c.y - half_h)), int(std::ceil(2 * half_w)) + 1,
                      int(std::ceil(2 * half_h)) + 1);
   if (clip(src, bgr.size()) != src) return {};
-  // Affine map taking the centre to the patch centre at scale k.
-  cv::Mat m = (cv::Mat_<double>(2, 3) << k, 0, (tw - 1) / 2.0 - k * c.x, 0, k, (th - 1) / 2.0 - k * c.y);
+  // Affine map taking the centre to the patch centre at scale k, the angle's direction to
+  // the patch's x axis: patch = k·R(−angle)·(src − c) + patch centre.
+  cv::Mat m = (cv::Mat_<double>(2, 3) << k * ca, k * sa, (tw - 1) / 2.0 - k * (ca * c.x + sa * c.y), -k * sa, k * ca,
+               (th - 1) / 2.0 - k * (-sa * c.x + ca * c.y));
   cv::Mat g = grey_of(bgr(src));
-  m.at<double>(0, 2) += k * src.x;
-  m.at<double>(1, 2) += k * src.y;
+  // The map reads the crop at src's corner: shift its origin there.
+  m.at<double>(0, 2) += k * (ca * src.x + sa * src.y);
+  m.at<double>(1, 2) += k * (-sa * src.x + ca * src.y);
   cv::Mat out;
   cv::warpAffine(g, out, m, cv::Size(tw, th), k < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
   return out;
@@ -94,7 +101,7 @@ std::optional<EyeCandidate> match_patch(const cv::Mat& bgr, const cv::Mat& templ
 }
 
 EyeTemplates cut_eye_templates(const cv::Mat& bgr, cv::Point2d left_eye_px, cv::Point2d right_eye_px,
-                               double canonical_es_px, double width_per_es, double height_per_es) {
+                               double canonical_es_px, double width_per_es, double height_per_es, bool level) {
   EyeTemplates t;
   if (bgr.empty() || bgr.type() != CV_8UC3) return t;
   const double es = cv::norm(left_eye_px - right_eye_px);
@@ -102,8 +109,9 @@ EyeTemplates cut_eye_templates(const cv::Mat& bgr, cv::Point2d left_eye_px, cv::
   const double k = canonical_es_px / es;
   const int tw = std::max(5, int(std::lround(width_per_es * canonical_es_px)) | 1);
   const int th = std::max(5, int(std::lround(height_per_es * canonical_es_px)) | 1);
-  t.left = cut_patch(bgr, left_eye_px, k, {tw, th});
-  t.right = cut_patch(bgr, right_eye_px, k, {tw, th});
+  const double angle = level ? std::atan2(left_eye_px.y - right_eye_px.y, left_eye_px.x - right_eye_px.x) : 0.0;
+  t.left = cut_patch(bgr, left_eye_px, k, {tw, th}, angle);
+  t.right = cut_patch(bgr, right_eye_px, k, {tw, th}, angle);
   if (t.left.empty() || t.right.empty()) return {};
   t.eye_separation_px = canonical_es_px;
   return t;
@@ -137,9 +145,11 @@ std::vector<EyeCandidate> response_peaks(const cv::Mat& response, int max_count,
 
 std::optional<double> score_pair(const EyeCandidate& left, const EyeCandidate& right, double skin_between,
                                  const PairScoring& s) {
-  const double dx = left.centre_px.x - right.centre_px.x;
-  const double dy = left.centre_px.y - right.centre_px.y;
-  if (!(dx > 0)) return std::nullopt;  // the subject's left eye lies to the image right
+  // The pair in the expected eye line's frame (the image's own when that angle is 0).
+  const double ca = std::cos(s.expected_angle_rad), sa = std::sin(s.expected_angle_rad);
+  const double ix = left.centre_px.x - right.centre_px.x, iy = left.centre_px.y - right.centre_px.y;
+  const double dx = ca * ix + sa * iy, dy = -sa * ix + ca * iy;
+  if (!(dx > 0)) return std::nullopt;  // the subject's left eye lies ahead along the line (the image right)
   const double d = std::hypot(dx, dy);
   const double expected = s.expected_separation_px > 0 ? s.expected_separation_px : d;
   const double rel_change = std::abs(d - expected) / expected;
@@ -189,12 +199,39 @@ void match_eyes(const cv::Mat& bgr, const EyeTemplates& t, const EyeSearch& sear
   if (bgr.empty() || bgr.type() != CV_8UC3 || !t.valid() || !(search.scale > 0)) return;
   const cv::Rect win = clip(search.window_px, bgr.size());
   if (win.empty()) return;
-  cv::Mat g = grey_of(bgr(win));
   cv::Mat work;
-  if (std::abs(search.scale - 1.0) < 1e-3) {
-    work = g;
+  // Working pixel (x, y) → source pixel; the identity of the resize when not turned.
+  std::function<cv::Point2d(double, double)> to_source = [&](double x, double y) {
+    return cv::Point2d{win.x + (x + 0.5) / search.scale - 0.5, win.y + (y + 0.5) / search.scale - 0.5};
+  };
+  if (search.angle_rad != 0) {
+    // The window's size, turned about its centre: cut_patch's map, over the window.
+    const cv::Point2d c(search.window_px.x + (search.window_px.width - 1) / 2.0,
+                        search.window_px.y + (search.window_px.height - 1) / 2.0);
+    const cv::Size size(std::max(1, int(std::lround(search.window_px.width * search.scale))),
+                        std::max(1, int(std::lround(search.window_px.height * search.scale))));
+    const double ca = std::cos(search.angle_rad), sa = std::sin(search.angle_rad), k = search.scale;
+    const double half_w = (std::abs(ca) * size.width + std::abs(sa) * size.height) / (2 * k) + 2;
+    const double half_h = (std::abs(sa) * size.width + std::abs(ca) * size.height) / (2 * k) + 2;
+    const cv::Rect src = clip(cv::Rect(int(std::floor(c.x - half_w)), int(std::floor(c.y - half_h)),
+                                       int(std::ceil(2 * half_w)) + 1, int(std::ceil(2 * half_h)) + 1),
+                              bgr.size());
+    if (src.empty()) return;
+    const double cx = (size.width - 1) / 2.0, cy = (size.height - 1) / 2.0;
+    const cv::Mat m = (cv::Mat_<double>(2, 3) << k * ca, k * sa, cx - k * (ca * (c.x - src.x) + sa * (c.y - src.y)),
+                       -k * sa, k * ca, cy - k * (-sa * (c.x - src.x) + ca * (c.y - src.y)));
+    cv::warpAffine(grey_of(bgr(src)), work, m, size, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    to_source = [=](double x, double y) {
+      const double u = (x - cx) / k, v = (y - cy) / k;
+      return cv::Point2d{c.x + ca * u - sa * v, c.y + sa * u + ca * v};
+    };
   } else {
-    cv::resize(g, work, cv::Size(), search.scale, search.scale, search.scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+    cv::Mat g = grey_of(bgr(win));
+    if (std::abs(search.scale - 1.0) < 1e-3) {
+      work = g;
+    } else {
+      cv::resize(g, work, cv::Size(), search.scale, search.scale, search.scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+    }
   }
   auto run = [&](const cv::Mat& templ, std::vector<EyeCandidate>& out) {
     if (work.cols < templ.cols || work.rows < templ.rows) return;
@@ -204,7 +241,7 @@ void match_eyes(const cv::Mat& bgr, const EyeTemplates& t, const EyeSearch& sear
     for (auto c : response_peaks(resp, search.candidates_per_eye, search.min_quality, sep, search.subpixel)) {
       // Template centre in working pixels → source pixels (pixel centres map as (x+0.5)/s−0.5).
       const double wx = c.centre_px.x + (templ.cols - 1) / 2.0, wy = c.centre_px.y + (templ.rows - 1) / 2.0;
-      c.centre_px = {win.x + (wx + 0.5) / search.scale - 0.5, win.y + (wy + 0.5) / search.scale - 0.5};
+      c.centre_px = to_source(wx, wy);
       out.push_back(c);
     }
   };

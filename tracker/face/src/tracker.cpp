@@ -32,7 +32,7 @@ cv::Rect around(cv::Point2d a, cv::Point2d b, double half_w, double half_h) {
 EyeTemplates cut_actor_templates(const cv::Mat& bgr, cv::Point2d left_iris_px, cv::Point2d right_iris_px,
                                  const TrackerConfig& config) {
   return cut_eye_templates(bgr, left_iris_px, right_iris_px, config.canonical_es_px, config.template_width_per_es,
-                           config.template_height_per_es);
+                           config.template_height_per_es, config.eye_roll_follow);
 }
 
 double fused_yaw_rad(double paper_yaw_rad, double points_yaw_rad, const TrackerConfig& c) {
@@ -116,6 +116,8 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
     const double d = number();
     if (!(d >= 0 && d <= 0.5)) bad();
     c.eye_refine.down_per_es = d;
+  } else if (key == "eye_roll_follow") {
+    c.eye_roll_follow = flag();
   } else if (key == "mouth_margin") {
     c.mouth_calibration.open_margin = number();
   } else if (key == "au12") {
@@ -134,7 +136,7 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
     c.normalise_illumination = flag();
   } else {
     throw faceover::Error("unknown tracker option '" + key +
-                          "' (eye_centres, recovery_eye_centres, eye_refine, eye_subpixel, face_box_eyes, pose, recovery, mouth_open, mouth_neutral, mouth_margin, nose_depth, eye_offset, eye_opening, eye_report, eye_refine_reach, eye_refine_down, au12, lip_corner_pull, brows, wrinkle_illum)");
+                          "' (eye_centres, recovery_eye_centres, eye_refine, eye_subpixel, face_box_eyes, pose, recovery, mouth_open, mouth_neutral, mouth_margin, nose_depth, eye_offset, eye_opening, eye_report, eye_refine_reach, eye_refine_down, eye_roll_follow, au12, lip_corner_pull, brows, wrinkle_illum)");
   }
 }
 
@@ -280,6 +282,12 @@ bool FaceTracker::locate_eyes(const cv::Mat& bgr, Observation& obs) {
   PairScoring scoring = config_.scoring;
   scoring.expected_separation_px = es_guess;
   scoring.max_separation_change = max_change;
+  // Followed from the last pair while tracking; a search from a cascade face or the whole
+  // frame (lost_search from the cascade path) starts level.
+  const double angle = config_.eye_roll_follow && have_last_ && !obs.cold_started
+                           ? std::atan2(last_left_.y - last_right_.y, last_left_.x - last_right_.x)
+                           : 0.0;
+  scoring.expected_angle_rad = angle;
   std::vector<double> scales{tes / es_guess};
   if (config_.multi_scale) {
     scales.push_back(scales[0] * 0.95);
@@ -292,7 +300,7 @@ bool FaceTracker::locate_eyes(const cv::Mat& bgr, Observation& obs) {
   std::optional<EyePair> best;
   std::vector<EyeCandidate> lefts, rights;
   for (double s : scales) {
-    EyeSearch search{window, s, 4, config_.min_quality, config_.subpixel};
+    EyeSearch search{window, s, 4, config_.min_quality, config_.subpixel, angle};
     match_eyes(bgr, templates_, search, lefts, rights);
     // One skin mask over the union of the candidate pairs' strips serves every pair's
     // "nose" test.

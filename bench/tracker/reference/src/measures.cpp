@@ -312,7 +312,7 @@ ClipScore score_clip(const std::vector<TrackerRow>& tracker, const std::vector<R
   s.frames = int(tracker.size());
   std::map<int, std::vector<const ReferenceRow*>> by_frame;
   for (const auto& r : reference) by_frame[r.frame].push_back(&r);
-  std::vector<double> eye_err, roll_err, yaw_t, yaw_r, pitch_t, pitch_r, mouth_t, mouth_r, all_yaw, all_pitch;
+  std::vector<double> eye_err, roll_err, roll_signed, roll_t, roll_r, yaw_t, yaw_r, pitch_t, pitch_r, mouth_t, mouth_r, all_yaw, all_pitch;
   std::vector<double> nose_cue;  // the reference's nose offset on the frames of yaw_r
   std::vector<double> pitch5_t, pitch5_r, all_pitch5;  // against the reference's pitch without the chin
   int within = 0;
@@ -358,6 +358,9 @@ ClipScore score_clip(const std::vector<TrackerRow>& tracker, const std::vector<R
     eye_err.push_back(er);
     within += std::max(el, er) <= 0.10;
     roll_err.push_back(std::abs(t.roll_deg - ref->roll_rad * kDeg));
+    roll_signed.push_back(t.roll_deg - ref->roll_rad * kDeg);
+    roll_t.push_back(t.roll_deg);
+    roll_r.push_back(ref->roll_rad * kDeg);
     if (ref->pose_valid) {
       yaw_t.push_back(t.yaw_deg);
       yaw_r.push_back(ref->yaw_rad * kDeg);
@@ -411,6 +414,8 @@ ClipScore score_clip(const std::vector<TrackerRow>& tracker, const std::vector<R
   s.eye_p95_es = percentile(eye_err, 95);
   s.eye_within_010 = s.reference_frames ? double(within) / s.reference_frames : kNaN;
   s.roll_median_deg = median(roll_err);
+  s.roll_bias_deg = median(roll_signed);
+  s.roll_gain = slope(roll_r, roll_t);
   s.yaw_r = pearson(yaw_t, yaw_r);
   s.pitch_r = pearson(pitch_t, pitch_r);
   s.mouth_r = pearson(mouth_t, mouth_r);

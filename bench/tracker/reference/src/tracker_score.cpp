@@ -71,10 +71,10 @@ int main(int argc, char** argv) {
       std::snprintf(pitch, sizeof pitch, "%s (±%.1f)",
                     cell(s.pitch_r, "%.2f", !pitch_moves || s.pitch_r >= 0.75).c_str(), s.pitch_range_deg);
       std::fprintf(stderr,
-                   "tracker_score: %s: yaw gain %.2f, pitch gain %.2f (tracker° per reference°); against the "
+                   "tracker_score: %s: roll gain %.2f, roll bias %+.2f°; yaw gain %.2f, pitch gain %.2f (tracker° per reference°); against the "
                    "reference's pitch without the chin: gain %.2f, r %.2f (±%.1f); the reference's own nose offset "
                    "against its yaw (a nose-offset yaw's ceiling): r %.2f\n",
-                   c.name.c_str(), s.yaw_gain, s.pitch_gain, s.pitch_no_chin_gain, s.pitch_no_chin_r,
+                   c.name.c_str(), s.roll_gain, s.roll_bias_deg, s.yaw_gain, s.pitch_gain, s.pitch_no_chin_gain, s.pitch_no_chin_r,
                    s.pitch_no_chin_range_deg, s.yaw_nose_ceiling_r);
       std::snprintf(frames, sizeof frames, "%d (ref %d)", s.frames, s.reference_frames);
       std::printf("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", c.name.c_str(), c.set.c_str(),

@@ -180,6 +180,7 @@ TEST(ReferenceScoring, ClipScoreByHand) {
   EXPECT_NEAR(s.eye_p95_es, 0.1095, 1e-9);
   EXPECT_DOUBLE_EQ(s.eye_within_010, 0.25);  // frame 0 only, of 4 reference frames
   EXPECT_NEAR(s.roll_median_deg, 0.5, 1e-9);  // |1 − 0| and |0 − 0|: the CSV's roll column, not the eyes
+  EXPECT_NEAR(s.roll_bias_deg, 0.5, 1e-9);    // signed: +1 and 0
   EXPECT_EQ(s.au26.true_pos, 1);
   EXPECT_EQ(s.au26.false_neg, 1);
   EXPECT_EQ(s.au26.false_pos, 0);
@@ -265,6 +266,34 @@ TEST(ReferenceMeasures, BrowHeightMouthWidthEyeOpeningAndNoseOffsetInEyeSeparati
     // Lid gaps |37−41| = |38−40| = 2 · 3 · sin 60° of the hexagon (face()).
     EXPECT_NEAR(m.eye_opening, 6 * std::sin(M_PI / 3) / 60, 1e-9);
   }
+}
+
+// The roll's gain is the slope of the tracker's roll on the reference's eye-line roll, its
+// bias the median signed difference: a tracker reading 0.8 of the roll, tilted 2°, on a
+// face rolled −10…+10°.
+TEST(ReferenceScoring, RollGainAndBiasByHand) {
+  std::vector<ReferenceRow> ref;
+  std::vector<TrackerRow> trk;
+  int f = 0;
+  for (const double roll : {-10.0, -5.0, 0.0, 5.0, 10.0}) {
+    ref.push_back({f, 0, true, expressive_face(18, 40, roll)});
+    const ReferenceFrame m = measure(ref.back().landmarks, {400, 300});
+    ASSERT_TRUE(m.valid);
+    EXPECT_NEAR(std::abs(m.roll_rad / kDeg), std::abs(roll), 1e-6);
+    TrackerRow t;
+    t.frame = f++;
+    t.found = true;
+    t.right_eye_px = m.right_eye_px;
+    t.left_eye_px = m.left_eye_px;
+    t.roll_deg = 0.8 * (m.roll_rad / kDeg) - 2;
+    trk.push_back(t);
+  }
+  const ClipScore s = score_clip(trk, ref, {400, 300});
+  ASSERT_EQ(s.scored_frames, 5);
+  EXPECT_NEAR(s.roll_gain, 0.8, 1e-9);
+  // Signed errors −0.2·roll − 2 = {0, −1, −2, −3, −4}: median −2; |errors| median 2.
+  EXPECT_NEAR(s.roll_bias_deg, -2.0, 1e-9);
+  EXPECT_NEAR(s.roll_median_deg, 2.0, 1e-9);
 }
 
 TEST(ReferenceMeasures, AuProxiesAgainstTheNeutralFaceByHand) {

@@ -42,14 +42,19 @@ struct EyeTemplates {
 /// Cuts templates centred on the two eyes of a BGR frame. The frame is resized so the
 /// eyes lie `canonical_es_px` apart; each patch is `width_per_es × height_per_es` eye
 /// separations. Returns invalid templates when a patch would leave the frame.
+/// `level`: cut each patch in the eye line's frame (rotated by the line's angle, so the
+/// templates hold the eyes level whatever the head's roll at the cut; beyond the paper,
+/// TrackerConfig::eye_roll_follow); false cuts them upright in the image.
 EyeTemplates cut_eye_templates(const cv::Mat& bgr, cv::Point2d left_eye_px, cv::Point2d right_eye_px,
                                double canonical_es_px = 40.0, double width_per_es = 0.6,
-                               double height_per_es = 0.4);
+                               double height_per_es = 0.4, bool level = false);
 
 /// One grey patch `size` (working pixels) centred on `centre_px` of a BGR frame resized
-/// by `scale`; empty when the patch would leave the frame. The eye templates and the
-/// nose template (pose.h) are cut with it.
-cv::Mat cut_patch(const cv::Mat& bgr, cv::Point2d centre_px, double scale, cv::Size size);
+/// by `scale` and turned by `angle_rad` (the patch's x axis along (cos, sin) of the angle
+/// in the image, y down: a positive angle is a line falling to the image's right); empty
+/// when the patch would leave the frame. The eye templates and the nose template
+/// (pose.h) are cut with it.
+cv::Mat cut_patch(const cv::Mat& bgr, cv::Point2d centre_px, double scale, cv::Size size, double angle_rad = 0);
 
 /// The vertex of the parabola through three equally spaced samples (a, b, c) of a peak at
 /// b, as an offset from b in samples, clamped to ±0.5; 0 when they are collinear.
@@ -77,6 +82,10 @@ struct PairScoring {
   double skin_weight = 0.5;            ///< × skin fraction between the eyes (the nose)
   double max_separation_change = 0.35; ///< pairs with |d − expected|/expected above are rejected
   double max_slope = 0.5;              ///< pairs with |dy|/|dx| above are rejected
+  /// The eye line's expected angle (rad, as cut_patch): the horizontal term and the slope
+  /// test read a pair's angle from it, and the subject's left eye must lie ahead along
+  /// it. 0 = the paper's level line; TrackerConfig::eye_roll_follow passes the last one.
+  double expected_angle_rad = 0;
 };
 
 /// The score of one pair, or nullopt when the pair is impossible (left not to the
@@ -115,6 +124,10 @@ struct EyeSearch {
   int candidates_per_eye = 4;
   double min_quality = 0.45;
   bool subpixel = false;
+  /// Beyond the paper (TrackerConfig::eye_roll_follow): the window is searched turned by
+  /// this angle about its centre (as cut_patch), so templates cut level meet an eye line
+  /// at this angle level. The searched area is the window's size, turned; 0 = upright.
+  double angle_rad = 0;
 };
 
 /// Matches both templates inside `search.window_px` resized by `search.scale`, and

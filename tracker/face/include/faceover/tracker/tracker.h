@@ -266,6 +266,12 @@ struct TrackerConfig {
   double nose_depth_per_es = 0.3;  ///< the model's nose in front of the eyes (pose.h PointPose)
   /// PoseMethod::Fused: yaw = w·paper/g_paper + (1 − w)·points/g_points, clamped to ±90°.
   double fused_paper_yaw_gain = 0.11, fused_points_yaw_gain = 0.75, fused_paper_weight = 0.5;
+  /// Beyond the paper (issue 12 session 13): the eye templates are cut level in the eye
+  /// line's frame and each frame's search is turned by the last frame's eye line, so a
+  /// rolled head meets its templates level and the pair's slope is scored from the last
+  /// line, not from the image's horizontal (which pulled the roll towards 0). false = the
+  /// paper's upright templates and level pair scoring. `eye_roll_follow=0|1`.
+  bool eye_roll_follow = true;
   MouthOpen mouth_open = MouthOpen::Calibrated;
   MouthCalibrationRule mouth_calibration{};
   /// Since issue 12 session 12: AU26 F1 against the reference's lips-apart on the validation
@@ -288,7 +294,7 @@ struct TrackerConfig {
 /// `recovery` = widen|cascade, `recovery_eye_centres` = darkest|gradient, `mouth_open` = fixed|calibrated, `mouth_neutral` = first|lowest, `mouth_margin` = <ES>,
 /// `nose_depth` = <ES>, `eye_offset` = <ES>, `eye_opening` = 0|1, `eye_report` = iris|match|mean, `eye_refine_reach` = <ES> (the
 /// per-frame refinement's reach across the eye line, ±0.75× that up and down; 0 < r ≤ 0.5),
-/// `eye_refine_down` = <ES> (its reach below the matched eye alone, 0…0.5), `au12` = corners|crows,
+/// `eye_refine_down` = <ES> (its reach below the matched eye alone, 0…0.5), `eye_roll_follow` = 0|1, `au12` = corners|crows,
 /// `lip_corner_pull` = <ES> (0 < p < 1), `brows` = wrinkles|position, `wrinkle_illum` = 0|1
 /// (normalise_illumination). Throws faceover::Error naming the key or the value.
 void set_option(TrackerConfig& config, const std::string& key, const std::string& value);

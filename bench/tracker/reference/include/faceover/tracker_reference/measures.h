@@ -154,6 +154,11 @@ struct ClipScore {
   double eye_median_es = 0, eye_p95_es = 0;  ///< per eye, pooled over both eyes
   double eye_within_010 = 0;    ///< share of reference frames with both eyes within 0.10 ES
   double roll_median_deg = 0;   ///< median |tracker roll − reference roll|
+  /// Median signed tracker − reference roll (a constant tilt, the actor's own), and the
+  /// least-squares slope of the tracker's roll on the reference's (below 1: the tracker
+  /// reads the head's roll short; issue 12 session 13, docs/tracker.md "Roll: templates
+  /// that follow the eye line").
+  double roll_bias_deg = 0, roll_gain = 0;
   double yaw_r = 0, pitch_r = 0, mouth_r = 0;
   double yaw_range_deg = 0, pitch_range_deg = 0;  ///< reference's (p95 − p5) / 2
   double yaw_gain = 0, pitch_gain = 0;  ///< least-squares slope of the tracker's angle on the reference's
