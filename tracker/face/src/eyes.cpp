@@ -60,28 +60,38 @@ cv::Mat EyeLineBand::resample(const cv::Mat& src, cv::Point o) const {
   return band;
 }
 
+namespace {
+
+/// The grey image `size` (working pixels) whose centre is `c` in `bgr`, at scale k and
+/// turned by `angle` (working = k·R(−angle)·(source − c) + the image's centre): the one map
+/// behind cut_patch and the turned eye search. `inside` (when given) says whether the
+/// source pixels it reads all lie in the frame; those outside take `border`.
+cv::Mat turned_grey(const cv::Mat& bgr, cv::Point2d c, double k, cv::Size size, double angle, int border, bool* inside) {
+  const double ca = std::cos(angle), sa = std::sin(angle);
+  // Source rectangle a little larger than the image (turned, its bounding box).
+  const double half_w = ((std::abs(ca) * size.width + std::abs(sa) * size.height) / 2.0 + 2) / k;
+  const double half_h = ((std::abs(sa) * size.width + std::abs(ca) * size.height) / 2.0 + 2) / k;
+  const cv::Rect want(int(std::floor(c.x - half_w)), int(std::floor(c.y - half_h)), int(std::ceil(2 * half_w)) + 1,
+                      int(std::ceil(2 * half_h)) + 1);
+  const cv::Rect src = clip(want, bgr.size());
+  if (inside) *inside = src == want;
+  if (src.empty()) return {};
+  // Relative to the crop's corner.
+  const double x = c.x - src.x, y = c.y - src.y;
+  const cv::Mat m = (cv::Mat_<double>(2, 3) << k * ca, k * sa, (size.width - 1) / 2.0 - k * (ca * x + sa * y), -k * sa,
+                     k * ca, (size.height - 1) / 2.0 - k * (-sa * x + ca * y));
+  cv::Mat out;
+  cv::warpAffine(grey_of(bgr(src)), out, m, size, k < 1 ? cv::INTER_AREA : cv::INTER_LINEAR, border);
+  return out;
+}
+
+}  // namespace
+
 cv::Mat cut_patch(const cv::Mat& bgr, cv::Point2d c, double k, cv::Size size, double angle) {
   if (bgr.empty() || bgr.type() != CV_8UC3 || !(k > 0) || size.width <= 0 || size.height <= 0) return {};
-  const int tw = size.width, th = size.height;
-  // Source rectangle a little larger than the patch (turned, its bounding box), resized,
-  // then the exact patch.
-  const double ca = std::cos(angle), sa = std::sin(angle);
-  const double half_w = ((std::abs(ca) * tw + std::abs(sa) * th) / 2.0 + 2) / k;
-  const double half_h = ((std::abs(sa) * tw + std::abs(ca) * th) / 2.0 + 2) / k;
-  const cv::Rect src(int(std::floor(c.x - half_w)), int(std::floor(c.y - half_h)), int(std::ceil(2 * half_w)) + 1,
-                     int(std::ceil(2 * half_h)) + 1);
-  if (clip(src, bgr.size()) != src) return {};
-  // Affine map taking the centre to the patch centre at scale k, the angle's direction to
-  // the patch's x axis: patch = k·R(−angle)·(src − c) + patch centre.
-  cv::Mat m = (cv::Mat_<double>(2, 3) << k * ca, k * sa, (tw - 1) / 2.0 - k * (ca * c.x + sa * c.y), -k * sa, k * ca,
-               (th - 1) / 2.0 - k * (-sa * c.x + ca * c.y));
-  cv::Mat g = grey_of(bgr(src));
-  // The map reads the crop at src's corner: shift its origin there.
-  m.at<double>(0, 2) += k * (ca * src.x + sa * src.y);
-  m.at<double>(1, 2) += k * (-sa * src.x + ca * src.y);
-  cv::Mat out;
-  cv::warpAffine(g, out, m, cv::Size(tw, th), k < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
-  return out;
+  bool inside = false;
+  cv::Mat out = turned_grey(bgr, c, k, size, angle, cv::BORDER_CONSTANT, &inside);
+  return inside ? out : cv::Mat();
 }
 
 std::optional<EyeCandidate> match_patch(const cv::Mat& bgr, const cv::Mat& templ, cv::Rect window, double scale) {
@@ -205,22 +215,15 @@ void match_eyes(const cv::Mat& bgr, const EyeTemplates& t, const EyeSearch& sear
     return cv::Point2d{win.x + (x + 0.5) / search.scale - 0.5, win.y + (y + 0.5) / search.scale - 0.5};
   };
   if (search.angle_rad != 0) {
-    // The window's size, turned about its centre: cut_patch's map, over the window.
+    // The window's size, turned about its centre; beyond the frame the border is replicated.
     const cv::Point2d c(search.window_px.x + (search.window_px.width - 1) / 2.0,
                         search.window_px.y + (search.window_px.height - 1) / 2.0);
     const cv::Size size(std::max(1, int(std::lround(search.window_px.width * search.scale))),
                         std::max(1, int(std::lround(search.window_px.height * search.scale))));
+    work = turned_grey(bgr, c, search.scale, size, search.angle_rad, cv::BORDER_REPLICATE, nullptr);
+    if (work.empty()) return;
     const double ca = std::cos(search.angle_rad), sa = std::sin(search.angle_rad), k = search.scale;
-    const double half_w = (std::abs(ca) * size.width + std::abs(sa) * size.height) / (2 * k) + 2;
-    const double half_h = (std::abs(sa) * size.width + std::abs(ca) * size.height) / (2 * k) + 2;
-    const cv::Rect src = clip(cv::Rect(int(std::floor(c.x - half_w)), int(std::floor(c.y - half_h)),
-                                       int(std::ceil(2 * half_w)) + 1, int(std::ceil(2 * half_h)) + 1),
-                              bgr.size());
-    if (src.empty()) return;
     const double cx = (size.width - 1) / 2.0, cy = (size.height - 1) / 2.0;
-    const cv::Mat m = (cv::Mat_<double>(2, 3) << k * ca, k * sa, cx - k * (ca * (c.x - src.x) + sa * (c.y - src.y)),
-                       -k * sa, k * ca, cy - k * (-sa * (c.x - src.x) + ca * (c.y - src.y)));
-    cv::warpAffine(grey_of(bgr(src)), work, m, size, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
     to_source = [=](double x, double y) {
       const double u = (x - cx) / k, v = (y - cy) / k;
       return cv::Point2d{c.x + ca * u - sa * v, c.y + sa * u + ca * v};
