@@ -187,6 +187,34 @@ TEST(EyeMatching, ASearchTurnedByTheEyeLineFindsARolledFacesEyesWithLevelTemplat
   EXPECT_GT(best->right.quality, at(up_rights, face.right_eye()) + 0.05);
 }
 
+// The turned search reads past the frame's edge (replicated border) without losing the
+// map back to frame pixels: a rolled face whose right eye is ~25 px from the left edge,
+// its template's turned corners (half a template, 18 px, across) reaching past it.
+TEST(EyeMatching, ATurnedSearchAtTheFramesEdgeStillMapsBackToFramePixels) {
+  DrawnFace face;
+  const EyeTemplates t = cut_eye_templates(face.draw(), face.left_eye(), face.right_eye(), 40.0);
+  face.head_centre = {58, 150};
+  face.roll_deg = 20;
+  const cv::Mat img = face.draw();
+  ASSERT_GT(face.right_eye().x, 20);
+  ASSERT_LT(face.right_eye().x, 30);
+  const double angle = std::atan2(face.left_eye().y - face.right_eye().y, face.left_eye().x - face.right_eye().x);
+  // The window as the tracker clips it: it starts at the frame's edge.
+  const cv::Rect window = cv::Rect(-40, 60, 200, 150) & cv::Rect(0, 0, img.cols, img.rows);
+  std::vector<EyeCandidate> lefts, rights;
+  match_eyes(img, t, {window, 40.0 / 60.0, 4, 0.3, true, angle}, lefts, rights);
+  ASSERT_FALSE(lefts.empty());
+  PairScoring s;
+  s.expected_separation_px = 60;
+  s.expected_angle_rad = angle;
+  const auto best = best_pair(lefts, rights, [](cv::Point2d, cv::Point2d) { return 1.0; }, s);
+  ASSERT_TRUE(best);
+  EXPECT_NEAR(best->left.centre_px.x, face.left_eye().x, 1.0);
+  EXPECT_NEAR(best->left.centre_px.y, face.left_eye().y, 1.0);
+  EXPECT_NEAR(best->right.centre_px.x, face.right_eye().x, 1.5);
+  EXPECT_NEAR(best->right.centre_px.y, face.right_eye().y, 1.5);
+}
+
 // The pair's slope is read from the expected eye line: a pair at the expected 20° scores
 // as a level pair does against a level line, and one at 35° (over the paper's 0.5 slope
 // against the image) is possible against a 30° line. By hand as in the first test.
