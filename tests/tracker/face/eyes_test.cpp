@@ -1,6 +1,7 @@
 #include "faceover/tracker/eyes.h"
 
 #include <cmath>
+#include <optional>
 #include <tuple>
 
 #include <gtest/gtest.h>
@@ -15,6 +16,27 @@ namespace {
 using testing::DrawnFace;
 
 EyeCandidate cand(double x, double y, double q) { return {{x, y}, q}; }
+
+// The best pair of a search on a drawn face (skin between any two points: the drawn eyes
+// decide), expected `separation_px` apart along `angle_rad`.
+std::optional<EyePair> drawn_best_pair(const cv::Mat& img, const EyeTemplates& t, const EyeSearch& search,
+                                       double separation_px, double angle_rad = 0) {
+  std::vector<EyeCandidate> lefts, rights;
+  match_eyes(img, t, search, lefts, rights);
+  if (lefts.empty() || rights.empty()) return std::nullopt;
+  PairScoring s;
+  s.expected_separation_px = separation_px;
+  s.expected_angle_rad = angle_rad;
+  return best_pair(lefts, rights, [](cv::Point2d, cv::Point2d) { return 1.0; }, s);
+}
+
+// Each eye of `pair` within `left_px` / `right_px` of the drawn face's.
+void expect_on_the_eyes(const EyePair& pair, const DrawnFace& face, double left_px, double right_px) {
+  EXPECT_NEAR(pair.left.centre_px.x, face.left_eye().x, left_px);
+  EXPECT_NEAR(pair.left.centre_px.y, face.left_eye().y, left_px);
+  EXPECT_NEAR(pair.right.centre_px.x, face.right_eye().x, right_px);
+  EXPECT_NEAR(pair.right.centre_px.y, face.right_eye().y, right_px);
+}
 
 TEST(PairScoring, LevelPairAtExpectedDistanceWithNoseScoresBest) {
   PairScoring s;
@@ -89,17 +111,9 @@ TEST(EyeMatching, TemplatesCutFromOneFrameFindTheEyesInAShiftedFrame) {
   EXPECT_EQ(t.left.cols, 25);  // 0.6 × 40, odd
   face.head_centre += cv::Point2d(7, -4);
   const cv::Mat moved = face.draw();
-  std::vector<EyeCandidate> lefts, rights;
-  EyeSearch search{cv::Rect(100, 80, 200, 120), 40.0 / 60.0, 4, 0.45, false};
-  match_eyes(moved, t, search, lefts, rights);
-  ASSERT_FALSE(lefts.empty());
-  ASSERT_FALSE(rights.empty());
-  const auto best = best_pair(lefts, rights, [](cv::Point2d, cv::Point2d) { return 1.0; }, PairScoring{60});
+  const auto best = drawn_best_pair(moved, t, {cv::Rect(100, 80, 200, 120), 40.0 / 60.0, 4, 0.45, false}, 60);
   ASSERT_TRUE(best);
-  EXPECT_NEAR(best->left.centre_px.x, face.left_eye().x, 1.6);
-  EXPECT_NEAR(best->left.centre_px.y, face.left_eye().y, 1.6);
-  EXPECT_NEAR(best->right.centre_px.x, face.right_eye().x, 1.6);
-  EXPECT_NEAR(best->right.centre_px.y, face.right_eye().y, 1.6);
+  expect_on_the_eyes(*best, face, 1.6, 1.6);
 }
 
 TEST(EyeMatching, RollOfARotatedDrawnFaceHasTheRotationsSign) {
@@ -107,12 +121,7 @@ TEST(EyeMatching, RollOfARotatedDrawnFaceHasTheRotationsSign) {
   const EyeTemplates t = cut_eye_templates(face.draw(), face.left_eye(), face.right_eye(), 40.0);
   for (double deg : {-8.0, 8.0}) {
     face.roll_deg = deg;
-    const cv::Mat img = face.draw();
-    std::vector<EyeCandidate> lefts, rights;
-    match_eyes(img, t, {cv::Rect(100, 70, 200, 150), 40.0 / 60.0, 4, 0.4, true}, lefts, rights);
-    PairScoring s;
-    s.expected_separation_px = 60;
-    const auto best = best_pair(lefts, rights, [](cv::Point2d, cv::Point2d) { return 1.0; }, s);
+    const auto best = drawn_best_pair(face.draw(), t, {cv::Rect(100, 70, 200, 150), 40.0 / 60.0, 4, 0.4, true}, 60);
     ASSERT_TRUE(best) << deg;
     PoseFeatures f;
     f.left_eye_px = best->left.centre_px;
@@ -158,24 +167,17 @@ TEST(EyeMatching, ASearchTurnedByTheEyeLineFindsARolledFacesEyesWithLevelTemplat
   face.roll_deg = 25;
   face.head_centre += cv::Point2d(6, -3);
   const cv::Mat img = face.draw();
-  const double angle = std::atan2(face.left_eye().y - face.right_eye().y, face.left_eye().x - face.right_eye().x);
+  const double angle = eye_line_angle_rad(face.left_eye(), face.right_eye());
   EXPECT_NEAR(angle, -25 * M_PI / 180.0, 1e-9);
   const cv::Rect window(100, 60, 200, 150);
-  std::vector<EyeCandidate> lefts, rights, up_lefts, up_rights;
-  match_eyes(img, t, {window, 40.0 / 60.0, 4, 0.3, true, angle}, lefts, rights);
-  match_eyes(img, t, {window, 40.0 / 60.0, 4, 0.3, true}, up_lefts, up_rights);
-  ASSERT_FALSE(lefts.empty() || rights.empty() || up_lefts.empty() || up_rights.empty());
   // The drawn eyes are alike, so each template also matches the other eye: the pair decides.
-  PairScoring s;
-  s.expected_separation_px = 60;
-  s.expected_angle_rad = angle;
-  const auto best = best_pair(lefts, rights, [](cv::Point2d, cv::Point2d) { return 1.0; }, s);
+  const auto best = drawn_best_pair(img, t, {window, 40.0 / 60.0, 4, 0.3, true, angle}, 60, angle);
   ASSERT_TRUE(best);
-  EXPECT_NEAR(best->left.centre_px.x, face.left_eye().x, 1.0);
-  EXPECT_NEAR(best->left.centre_px.y, face.left_eye().y, 1.0);
-  EXPECT_NEAR(best->right.centre_px.x, face.right_eye().x, 1.0);
-  EXPECT_NEAR(best->right.centre_px.y, face.right_eye().y, 1.0);
+  expect_on_the_eyes(*best, face, 1.0, 1.0);
   EXPECT_GT(best->left.quality, 0.9);
+  std::vector<EyeCandidate> up_lefts, up_rights;
+  match_eyes(img, t, {window, 40.0 / 60.0, 4, 0.3, true}, up_lefts, up_rights);
+  ASSERT_FALSE(up_lefts.empty() || up_rights.empty());
   // Upright, the same eyes match worse (the upright pair's best at each true eye).
   auto at = [](const std::vector<EyeCandidate>& cs, cv::Point2d p) {
     double q = -1;
@@ -198,21 +200,12 @@ TEST(EyeMatching, ATurnedSearchAtTheFramesEdgeStillMapsBackToFramePixels) {
   const cv::Mat img = face.draw();
   ASSERT_GT(face.right_eye().x, 20);
   ASSERT_LT(face.right_eye().x, 30);
-  const double angle = std::atan2(face.left_eye().y - face.right_eye().y, face.left_eye().x - face.right_eye().x);
+  const double angle = eye_line_angle_rad(face.left_eye(), face.right_eye());
   // The window as the tracker clips it: it starts at the frame's edge.
   const cv::Rect window = cv::Rect(-40, 60, 200, 150) & cv::Rect(0, 0, img.cols, img.rows);
-  std::vector<EyeCandidate> lefts, rights;
-  match_eyes(img, t, {window, 40.0 / 60.0, 4, 0.3, true, angle}, lefts, rights);
-  ASSERT_FALSE(lefts.empty());
-  PairScoring s;
-  s.expected_separation_px = 60;
-  s.expected_angle_rad = angle;
-  const auto best = best_pair(lefts, rights, [](cv::Point2d, cv::Point2d) { return 1.0; }, s);
+  const auto best = drawn_best_pair(img, t, {window, 40.0 / 60.0, 4, 0.3, true, angle}, 60, angle);
   ASSERT_TRUE(best);
-  EXPECT_NEAR(best->left.centre_px.x, face.left_eye().x, 1.0);
-  EXPECT_NEAR(best->left.centre_px.y, face.left_eye().y, 1.0);
-  EXPECT_NEAR(best->right.centre_px.x, face.right_eye().x, 1.5);
-  EXPECT_NEAR(best->right.centre_px.y, face.right_eye().y, 1.5);
+  expect_on_the_eyes(*best, face, 1.0, 1.5);
 }
 
 // The pair's slope is read from the expected eye line: a pair at the expected 20° scores

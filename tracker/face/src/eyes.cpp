@@ -87,6 +87,10 @@ cv::Mat turned_grey(const cv::Mat& bgr, cv::Point2d c, double k, cv::Size size, 
 
 }  // namespace
 
+double eye_line_angle_rad(cv::Point2d left_eye_px, cv::Point2d right_eye_px) {
+  return std::atan2(left_eye_px.y - right_eye_px.y, left_eye_px.x - right_eye_px.x);
+}
+
 cv::Mat cut_patch(const cv::Mat& bgr, cv::Point2d c, double k, cv::Size size, double angle) {
   if (bgr.empty() || bgr.type() != CV_8UC3 || !(k > 0) || size.width <= 0 || size.height <= 0) return {};
   bool inside = false;
@@ -119,7 +123,7 @@ EyeTemplates cut_eye_templates(const cv::Mat& bgr, cv::Point2d left_eye_px, cv::
   const double k = canonical_es_px / es;
   const int tw = std::max(5, int(std::lround(width_per_es * canonical_es_px)) | 1);
   const int th = std::max(5, int(std::lround(height_per_es * canonical_es_px)) | 1);
-  const double angle = level ? std::atan2(left_eye_px.y - right_eye_px.y, left_eye_px.x - right_eye_px.x) : 0.0;
+  const double angle = level ? eye_line_angle_rad(left_eye_px, right_eye_px) : 0.0;
   t.left = cut_patch(bgr, left_eye_px, k, {tw, th}, angle);
   t.right = cut_patch(bgr, right_eye_px, k, {tw, th}, angle);
   if (t.left.empty() || t.right.empty()) return {};

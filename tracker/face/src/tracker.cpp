@@ -284,9 +284,8 @@ bool FaceTracker::locate_eyes(const cv::Mat& bgr, Observation& obs) {
   scoring.max_separation_change = max_change;
   // Followed from the last pair while tracking; a search from a cascade face or the whole
   // frame (lost_search from the cascade path) starts level.
-  const double angle = config_.eye_roll_follow && have_last_ && !obs.cold_started
-                           ? std::atan2(last_left_.y - last_right_.y, last_left_.x - last_right_.x)
-                           : 0.0;
+  const double angle =
+      config_.eye_roll_follow && have_last_ && !obs.cold_started ? eye_line_angle_rad(last_left_, last_right_) : 0.0;
   scoring.expected_angle_rad = angle;
   std::vector<double> scales{tes / es_guess};
   if (config_.multi_scale) {

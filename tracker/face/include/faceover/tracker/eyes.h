@@ -49,6 +49,12 @@ EyeTemplates cut_eye_templates(const cv::Mat& bgr, cv::Point2d left_eye_px, cv::
                                double canonical_es_px = 40.0, double width_per_es = 0.6,
                                double height_per_es = 0.4, bool level = false);
 
+/// The angle of the eye line from the subject's right eye to the left one, in the image
+/// (rad, y down: positive when the line falls to the image's right). The angle cut_patch,
+/// EyeSearch::angle_rad and PairScoring::expected_angle_rad take; the MPEG-4 roll
+/// (pose.h roll_rad) is its negative.
+double eye_line_angle_rad(cv::Point2d left_eye_px, cv::Point2d right_eye_px);
+
 /// One grey patch `size` (working pixels) centred on `centre_px` of a BGR frame resized
 /// by `scale` and turned by `angle_rad` (the patch's x axis along (cos, sin) of the angle
 /// in the image, y down: a positive angle is a line falling to the image's right); empty
