@@ -94,8 +94,6 @@ void BM_TrackEyeOpening(benchmark::State& state) {
   track_steady(state, cfg);
 }
 
-// Cold start: a fresh tracker (cascades already loaded) on one frame: Haar face + eyes,
-// template cut, then the first frame's measurements.
 // The default with the paper's upright eye search (eye_roll_follow=0): what following the
 // eye line costs (issue 12 session 13).
 void BM_TrackUprightEyes(benchmark::State& state) {
@@ -104,6 +102,8 @@ void BM_TrackUprightEyes(benchmark::State& state) {
   track_steady(state, cfg);
 }
 
+// Cold start: a fresh tracker (cascades already loaded) on one frame: Haar face + eyes,
+// template cut, then the first frame's measurements.
 void BM_ColdStart(benchmark::State& state) {
   const auto& frames = frames_at(int(state.range(0)), int(state.range(1)));
   if (frames.empty()) {
@@ -211,6 +211,43 @@ void BM_LipCorners(benchmark::State& state) {
   state.counters["found_fraction"] = n ? double(found) / double(n) : 0.0;
 }
 
+// A re-find after a loss (Recovery::Cascade) on a frame of two copies of the middle half of
+// the clip's frame (the face at full size) side by side (range 2 = 2) or of one beside a
+// flat grey half (= 1),
+// with range 3 = RecoveryFace (1 largest, 2 actor; issue 12 session 14): what trying the
+// actor's templates on every face costs against taking the largest.
+void BM_Recovery(benchmark::State& state) {
+  const auto& frames = frames_at(int(state.range(0)), int(state.range(1)));
+  if (frames.empty()) {
+    state.SkipWithError("no footage: run scripts/fetch-test-data");
+    return;
+  }
+  faceover::tracker::TrackerConfig cfg;
+  cfg.recovery_face = static_cast<faceover::tracker::RecoveryFace>(state.range(3));
+  const cv::Mat& f = frames[0];
+  const cv::Mat half = f(cv::Rect(f.cols / 4, 0, f.cols / 2, f.rows));
+  cv::Mat two(f.size(), f.type(), cv::Scalar(128, 128, 128));
+  half.copyTo(two(cv::Rect(0, 0, half.cols, half.rows)));
+  if (state.range(2) == 2) half.copyTo(two(cv::Rect(half.cols, 0, half.cols, half.rows)));
+  const cv::Mat blank(f.size(), f.type(), cv::Scalar(90, 110, 130));
+  std::size_t found = 0, n = 0;
+  faceover::tracker::StageTimings sum;
+  for (auto _ : state) {
+    state.PauseTiming();
+    FaceTracker tracker(cfg);
+    tracker.track(f, 0);
+    for (int i = 0; i < cfg.cascade_after_lost; ++i) tracker.track(blank, 0);
+    state.ResumeTiming();
+    const Observation o = tracker.track(two, 0);
+    benchmark::DoNotOptimize(o.left_eye_px);
+    found += o.found;
+    accumulate(sum, o);
+    ++n;
+  }
+  add_stage_counters(state, sum, double(n));
+  state.counters["found_fraction"] = double(found) / double(n);
+}
+
 #define SIZES ->Args({640, 480})->Args({1280, 720})->Args({1920, 1080})->Unit(benchmark::kMicrosecond)
 BENCHMARK(BM_Track) SIZES->MinTime(1.0);
 BENCHMARK(BM_TrackEyeOpening) SIZES->MinTime(1.0);
@@ -218,6 +255,11 @@ BENCHMARK(BM_TrackUprightEyes) SIZES->MinTime(1.0);
 BENCHMARK(BM_TrackPaperConfig) SIZES->MinTime(1.0);
 BENCHMARK(BM_FrameCopy) SIZES->MinTime(0.5);
 BENCHMARK(BM_ColdStart) SIZES->Iterations(30);
+BENCHMARK(BM_Recovery)
+    ->ArgsProduct({{1280}, {720}, {1, 2}, {1, 2}})
+    ->ArgNames({"w", "h", "faces", "choice"})
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(30);
 BENCHMARK(BM_DrawFeedback) SIZES;
 BENCHMARK(BM_LipCorners) SIZES->MinTime(0.5);
 

@@ -811,6 +811,75 @@ TEST(FaceTrackerRecovery, TheCascadesAfterALossUseTheRecoverysNamedEyeLocator) {
   EXPECT_THROW(set_option(c, "recovery_eye_centres", "same"), faceover::Error);
 }
 
+// Issue 12 session 14: a re-find after a loss with a second person in shot. The frame
+// holds the actor (cap12, frame 40, at 0.8×) beside a larger face whose eyes are not the
+// actor's (the same frame at full size behind dark glasses). The cold start's rule, the
+// largest face, re-finds the wrong person; RecoveryFace::Actor matches the actor's
+// templates on every face and finds the actor's eyes where the hand-marked truth puts them.
+TEST(FaceTrackerRecovery, WithTwoPeopleInShotTheActorsTemplatesChooseTheActorsFace) {
+  const auto truth = load_truth();
+  ASSERT_TRUE(truth.count(40));
+  const Truth& t = truth.at(40);
+  cv::Mat first, frame40;
+  {
+    cv::VideoCapture cap(footage());
+    ASSERT_TRUE(cap.isOpened()) << "cannot read " << footage() << " (run scripts/fetch-test-data)";
+    for (int i = 0; i <= 40; ++i) ASSERT_TRUE(cap.read(i == 0 ? first : frame40));
+  }
+  // The distractor: the frame itself, its eyes behind dark lenses.
+  cv::Mat other = frame40.clone();
+  const double es = t.lx - t.rx;
+  for (const cv::Point2d eye : {cv::Point2d(t.lx, t.ly), cv::Point2d(t.rx, t.ry)})
+    cv::ellipse(other, cv::Point(int(eye.x), int(eye.y)), cv::Size(int(0.3 * es), int(0.2 * es)), 0, 0, 360,
+                cv::Scalar(25, 25, 25), cv::FILLED, cv::LINE_AA);
+  const double k = 0.8;
+  cv::Mat actor;
+  cv::resize(frame40, actor, cv::Size(), k, k, cv::INTER_AREA);
+  cv::Mat two(frame40.rows, frame40.cols + actor.cols, CV_8UC3, cv::Scalar(90, 110, 130));
+  other.copyTo(two(cv::Rect(0, 0, other.cols, other.rows)));
+  const cv::Point2d at(frame40.cols, (frame40.rows - actor.rows) / 2);
+  actor.copyTo(two(cv::Rect(int(at.x), int(at.y), actor.cols, actor.rows)));
+  const cv::Point2d want_left = at + k * cv::Point2d(t.lx, t.ly), want_right = at + k * cv::Point2d(t.rx, t.ry);
+
+  // What the frame offers: two faces, the larger the one that is not the actor.
+  CascadeEyeDetector detector;
+  const auto faces = detector.detect_all(two, {}, false, true);
+  ASSERT_GE(faces.size(), 2u);
+  ASSERT_LT(faces.front().face_px.x + faces.front().face_px.width / 2, at.x);
+  ASSERT_TRUE(std::any_of(faces.begin(), faces.end(), [&](const CascadeFace& f) { return f.face_px.contains(want_left); }));
+
+  const auto near_actor = [&](const Observation& o) {
+    const double e = k * es;
+    return o.found && cv::norm(o.left_iris_px - want_left) < 0.1 * e && cv::norm(o.right_iris_px - want_right) < 0.1 * e;
+  };
+  for (const RecoveryFace choice : {RecoveryFace::Largest, RecoveryFace::Actor}) {
+    SCOPED_TRACE(choice == RecoveryFace::Actor ? "actor" : "largest");
+    TrackerConfig config;
+    config.recovery_face = choice;
+    FaceTracker tracker(config);
+    ASSERT_TRUE(tracker.track(first, 0).templates_cut);
+    const cv::Mat blank(first.size(), first.type(), cv::Scalar(90, 110, 130));
+    for (int i = 0; i < config.cascade_after_lost; ++i) ASSERT_EQ(tracker.track(blank, 0).status, TrackStatus::Lost);
+    const Observation back = tracker.track(two, 0);
+    EXPECT_TRUE(back.cold_started);
+    ASSERT_TRUE(back.cascade_face.has_value());
+    if (choice == RecoveryFace::Actor) {
+      EXPECT_TRUE(back.cascade_face->face_px.contains(want_left));
+      EXPECT_TRUE(near_actor(back)) << back.left_iris_px << " " << back.right_iris_px << " want " << want_left << " "
+                                    << want_right;
+    } else {
+      EXPECT_EQ(back.cascade_face->face_px, faces.front().face_px);
+      EXPECT_FALSE(near_actor(back));
+    }
+  }
+  TrackerConfig c;
+  set_option(c, "recovery_face", "actor");
+  EXPECT_EQ(c.recovery_face, RecoveryFace::Actor);
+  set_option(c, "recovery_face", "largest");
+  EXPECT_EQ(c.recovery_face, RecoveryFace::Largest);
+  EXPECT_THROW(set_option(c, "recovery_face", "nearest"), faceover::Error);
+}
+
 TEST(FaceTrackerInput, InvalidProfileIsAnError) {
   EXPECT_THROW(FaceTracker({}, ActorProfile{}), faceover::Error);
   TrackerConfig bad;

@@ -440,11 +440,11 @@ CascadeFace eyes_from_face_box(const cv::Mat& bgr, cv::Rect face_px, bool gradie
   return eyes;
 }
 
-std::optional<CascadeFace> CascadeEyeDetector::detect(const cv::Mat& bgr, cv::Rect search_px, bool gradient_centres,
-                                                      bool face_box_eyes) {
-  if (bgr.empty() || bgr.type() != CV_8UC3) return std::nullopt;
+std::vector<cv::Rect> CascadeEyeDetector::faces(const cv::Mat& bgr, cv::Rect search_px) {
+  std::vector<cv::Rect> out;
+  if (bgr.empty() || bgr.type() != CV_8UC3) return out;
   const cv::Rect area = search_px.empty() ? cv::Rect(0, 0, bgr.cols, bgr.rows) : clip(search_px, bgr.size());
-  if (area.width < 24 || area.height < 24) return std::nullopt;
+  if (area.width < 24 || area.height < 24) return out;
   // Faces are searched at <= 400 px width: the cascade's cost grows with the pixel count
   // and a close-up face stays far above its 24 px minimum.
   const double fs = std::min(1.0, 400.0 / area.width);
@@ -454,51 +454,65 @@ std::optional<CascadeFace> CascadeEyeDetector::detect(const cv::Mat& bgr, cv::Re
   else
     small = g;
   cv::equalizeHist(small, small);
-  std::vector<cv::Rect> faces;
-  face_.detectMultiScale(small, faces, 1.1, 4, 0, cv::Size(std::max(24, small.cols / 10), std::max(24, small.cols / 10)));
-  std::sort(faces.begin(), faces.end(), [](const cv::Rect& a, const cv::Rect& b) { return a.area() > b.area(); });
-  for (const auto& f_small : faces) {
-    const cv::Rect f(area.x + int(f_small.x / fs), area.y + int(f_small.y / fs), int(f_small.width / fs),
-                     int(f_small.height / fs));
-    // Eyes in the upper half of the face, one cascade per side, at a face width of
-    // ~160 px (the 2splits cascades need eyes of ~20 px and more).
-    const cv::Rect upper = clip(cv::Rect(f.x, f.y + f.height / 5, f.width, f.height * 2 / 5), bgr.size());
-    if (upper.empty()) continue;
-    const double es = 160.0 / f.width;
-    cv::Mat ug = grey_of(bgr(upper)), u;
-    cv::resize(ug, u, cv::Size(), es, es, es < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
-    cv::equalizeHist(u, u);
-    auto find = [&](cv::CascadeClassifier& c, cv::Rect half) -> std::optional<cv::Point2d> {
-      std::vector<cv::Rect> eyes;
-      c.detectMultiScale(u(half), eyes, 1.05, 3, 0, cv::Size(18, 12));
-      if (eyes.empty()) return std::nullopt;
-      // The largest detection; its centre, back in source pixels.
-      const auto e = *std::max_element(eyes.begin(), eyes.end(), [](auto& a, auto& b) { return a.area() < b.area(); });
-      const double cx = half.x + e.x + e.width / 2.0, cy = half.y + e.y + e.height / 2.0;
-      return cv::Point2d(upper.x + cx / es, upper.y + cy / es);
-    };
-    const cv::Rect image_left(0, 0, u.cols / 2, u.rows), image_right(u.cols / 2, 0, u.cols - u.cols / 2, u.rows);
-    // The subject's right eye is on the image's left.
-    auto right = find(right_eye_, image_left);
-    if (!right) right = find(left_eye_, image_left);
-    auto left = find(left_eye_, image_right);
-    if (!left) left = find(right_eye_, image_right);
-    if (!left || !right) continue;
-    const double d = cv::norm(*left - *right);
-    if (gradient_centres) {
-      EyeCentreSearch s;
-      s.down_per_es = 0.35;
-      return CascadeFace{f, locate_eye_centre(bgr, *left, d, s), locate_eye_centre(bgr, *right, d, s)};
-    }
-    return CascadeFace{f, refine_eye_centre(bgr, *left, d), refine_eye_centre(bgr, *right, d)};
+  std::vector<cv::Rect> found;
+  face_.detectMultiScale(small, found, 1.1, 4, 0, cv::Size(std::max(24, small.cols / 10), std::max(24, small.cols / 10)));
+  std::sort(found.begin(), found.end(), [](const cv::Rect& a, const cv::Rect& b) { return a.area() > b.area(); });
+  for (const auto& f : found)
+    out.emplace_back(area.x + int(f.x / fs), area.y + int(f.y / fs), int(f.width / fs), int(f.height / fs));
+  return out;
+}
+
+std::optional<CascadeFace> CascadeEyeDetector::eyes_in(const cv::Mat& bgr, cv::Rect f, bool gradient_centres) {
+  // Eyes in the upper half of the face, one cascade per side, at a face width of
+  // ~160 px (the 2splits cascades need eyes of ~20 px and more).
+  const cv::Rect upper = clip(cv::Rect(f.x, f.y + f.height / 5, f.width, f.height * 2 / 5), bgr.size());
+  if (upper.empty()) return std::nullopt;
+  const double es = 160.0 / f.width;
+  cv::Mat ug = grey_of(bgr(upper)), u;
+  cv::resize(ug, u, cv::Size(), es, es, es < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+  cv::equalizeHist(u, u);
+  auto find = [&](cv::CascadeClassifier& c, cv::Rect half) -> std::optional<cv::Point2d> {
+    std::vector<cv::Rect> eyes;
+    c.detectMultiScale(u(half), eyes, 1.05, 3, 0, cv::Size(18, 12));
+    if (eyes.empty()) return std::nullopt;
+    // The largest detection; its centre, back in source pixels.
+    const auto e = *std::max_element(eyes.begin(), eyes.end(), [](auto& a, auto& b) { return a.area() < b.area(); });
+    const double cx = half.x + e.x + e.width / 2.0, cy = half.y + e.y + e.height / 2.0;
+    return cv::Point2d(upper.x + cx / es, upper.y + cy / es);
+  };
+  const cv::Rect image_left(0, 0, u.cols / 2, u.rows), image_right(u.cols / 2, 0, u.cols - u.cols / 2, u.rows);
+  // The subject's right eye is on the image's left.
+  auto right = find(right_eye_, image_left);
+  if (!right) right = find(left_eye_, image_left);
+  auto left = find(left_eye_, image_right);
+  if (!left) left = find(right_eye_, image_right);
+  if (!left || !right) return std::nullopt;
+  const double d = cv::norm(*left - *right);
+  if (gradient_centres) {
+    EyeCentreSearch s;
+    s.down_per_es = 0.35;
+    return CascadeFace{f, locate_eye_centre(bgr, *left, d, s), locate_eye_centre(bgr, *right, d, s)};
   }
-  if (face_box_eyes && !faces.empty()) {
-    const cv::Rect& f_small = faces.front();
-    const cv::Rect f(area.x + int(f_small.x / fs), area.y + int(f_small.y / fs), int(f_small.width / fs),
-                     int(f_small.height / fs));
-    return eyes_from_face_box(bgr, f, gradient_centres);
-  }
+  return CascadeFace{f, refine_eye_centre(bgr, *left, d), refine_eye_centre(bgr, *right, d)};
+}
+
+std::optional<CascadeFace> CascadeEyeDetector::detect(const cv::Mat& bgr, cv::Rect search_px, bool gradient_centres,
+                                                      bool face_box_eyes) {
+  const std::vector<cv::Rect> found = faces(bgr, search_px);
+  for (const auto& f : found)
+    if (auto face = eyes_in(bgr, f, gradient_centres)) return face;
+  if (face_box_eyes && !found.empty()) return eyes_from_face_box(bgr, found.front(), gradient_centres);
   return std::nullopt;
+}
+
+std::vector<CascadeFace> CascadeEyeDetector::detect_all(const cv::Mat& bgr, cv::Rect search_px, bool gradient_centres,
+                                                        bool face_box_eyes) {
+  std::vector<CascadeFace> out;
+  for (const auto& f : faces(bgr, search_px)) {
+    if (auto face = eyes_in(bgr, f, gradient_centres)) out.push_back(*face);
+    else if (face_box_eyes) out.push_back(eyes_from_face_box(bgr, f, gradient_centres));
+  }
+  return out;
 }
 
 }  // namespace faceover::tracker

@@ -118,6 +118,10 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
     c.eye_refine.down_per_es = d;
   } else if (key == "eye_roll_follow") {
     c.eye_roll_follow = flag();
+  } else if (key == "recovery_face") {
+    if (value == "largest") c.recovery_face = RecoveryFace::Largest;
+    else if (value == "actor") c.recovery_face = RecoveryFace::Actor;
+    else bad();
   } else if (key == "mouth_margin") {
     c.mouth_calibration.open_margin = number();
   } else if (key == "au12") {
@@ -200,6 +204,13 @@ std::optional<CascadeFace> FaceTracker::find_face(const cv::Mat& bgr, EyeCentres
   return obs.cascade_face;
 }
 
+std::vector<CascadeFace> FaceTracker::find_faces(const cv::Mat& bgr, EyeCentres locator, Observation& obs) {
+  obs.cold_started = true;
+  std::vector<CascadeFace> faces = cascades_->detect_all(bgr, {}, locator == EyeCentres::Gradient, config_.face_box_eyes);
+  obs.cascade_face = faces.empty() ? std::nullopt : std::optional<CascadeFace>(faces.front());
+  return faces;
+}
+
 bool FaceTracker::cold_start(const cv::Mat& bgr, Observation& obs) {
   const auto t0 = Clock::now();
   const auto face = find_face(bgr, config_.eye_centres, obs);
@@ -218,75 +229,15 @@ bool FaceTracker::cold_start(const cv::Mat& bgr, Observation& obs) {
   return templates_.valid();
 }
 
-bool FaceTracker::locate_eyes(const cv::Mat& bgr, Observation& obs) {
-  const auto t0 = Clock::now();
-  const double tes = templates_.eye_separation_px;
-  const double th_half_w = templates_.left.cols / 2.0, th_half_h = templates_.left.rows / 2.0;
-  cv::Rect window;
-  double es_guess = 0;
-  double max_change = config_.scoring.max_separation_change;
-  bool lost_search = false;
-  if (have_last_ && !(config_.recovery == Recovery::Cascade && lost_frames_ >= config_.cascade_after_lost)) {
-    es_guess = cv::norm(last_left_ - last_right_);
-    // The window grows with every lost frame (the paper's "recover when lost").
-    const double grow = 1.0 + lost_frames_;
-    const double k = es_guess / tes;
-    window = around(last_left_, last_right_, grow * config_.window_half_width_per_es * es_guess + k * th_half_w + 2,
-                    grow * config_.window_half_height_per_es * es_guess + k * th_half_h + 2);
-    lost_search = lost_frames_ > 0;
-  } else if (config_.recovery == Recovery::Cascade || !have_last_) {
-    // Find the face again (or, with a profile, the first time) and match the actor's
-    // templates over its upper half at the scale the cascade suggests.
-    const auto tc = Clock::now();
-    // Until issue 12 session 6 a hard-coded `false` here chose darkest without a name.
-    const auto face = find_face(bgr, config_.recovery_eye_centres, obs);
-    obs.timings.cold_start_us += us_since(tc);
-    if (face) {
-      es_guess = cv::norm(face->left_eye_px - face->right_eye_px);
-      window = clip(cv::Rect(face->face_px.x, face->face_px.y, face->face_px.width, face->face_px.height * 3 / 5),
-                    bgr.size());
-      max_change = std::max(max_change, 0.5);
-    } else if (have_last_) {
-      es_guess = cv::norm(last_left_ - last_right_);
-      window = cv::Rect(0, 0, bgr.cols, bgr.rows);
-    } else if (neutral_.valid()) {
-      es_guess = neutral_.eye_separation_px;
-      window = cv::Rect(0, 0, bgr.cols, bgr.rows);
-      max_change = std::max(max_change, 0.5);
-    } else {
-      // Templates but nothing else (a profile without a neutral head) and no face from
-      // the cascades: the whole frame, at eye separations from 1× to ~4× the templates'.
-      window = cv::Rect(0, 0, bgr.cols, bgr.rows);
-      max_change = std::max(max_change, 0.5);
-      PairScoring scoring = config_.scoring;
-      scoring.max_separation_change = max_change;
-      std::optional<EyePair> best;
-      std::vector<EyeCandidate> lefts, rights;
-      for (double g = tes; g <= 4.5 * tes && g <= bgr.cols; g *= 1.5) {
-        scoring.expected_separation_px = g;
-        match_eyes(bgr, templates_, {window, tes / g, 4, config_.min_quality, config_.subpixel}, lefts, rights);
-        const auto pair = best_pair(lefts, rights, {}, scoring);
-        if (pair && (!best || pair->score > best->score)) {
-          best = pair;
-          es_guess = cv::norm(pair->left.centre_px - pair->right.centre_px);
-        }
-      }
-    }
-    lost_search = true;
-  }
+std::optional<EyePair> FaceTracker::search_pair(const cv::Mat& bgr, cv::Rect window, double es_guess,
+                                                double max_change, bool lost_search, double angle_rad) {
   window = clip(window, bgr.size());
-  if (window.empty() || !(es_guess > 1)) {
-    obs.timings.eyes_us = us_since(t0);
-    return false;
-  }
+  if (window.empty() || !(es_guess > 1)) return std::nullopt;
+  const double tes = templates_.eye_separation_px;
   PairScoring scoring = config_.scoring;
   scoring.expected_separation_px = es_guess;
   scoring.max_separation_change = max_change;
-  // Followed from the last pair while tracking; a search from a cascade face or the whole
-  // frame (lost_search from the cascade path) starts level.
-  const double angle =
-      config_.eye_roll_follow && have_last_ && !obs.cold_started ? eye_line_angle_rad(last_left_, last_right_) : 0.0;
-  scoring.expected_angle_rad = angle;
+  scoring.expected_angle_rad = angle_rad;
   std::vector<double> scales{tes / es_guess};
   if (config_.multi_scale) {
     scales.push_back(scales[0] * 0.95);
@@ -299,7 +250,7 @@ bool FaceTracker::locate_eyes(const cv::Mat& bgr, Observation& obs) {
   std::optional<EyePair> best;
   std::vector<EyeCandidate> lefts, rights;
   for (double s : scales) {
-    EyeSearch search{window, s, 4, config_.min_quality, config_.subpixel, angle};
+    EyeSearch search{window, s, 4, config_.min_quality, config_.subpixel, angle_rad};
     match_eyes(bgr, templates_, search, lefts, rights);
     // One skin mask over the union of the candidate pairs' strips serves every pair's
     // "nose" test.
@@ -312,6 +263,79 @@ bool FaceTracker::locate_eyes(const cv::Mat& bgr, Observation& obs) {
     const auto between = [&](cv::Point2d l, cv::Point2d r) { return skin_between_eyes(skin_mask, area.tl(), l, r); };
     const auto pair = best_pair(lefts, rights, between, scoring);
     if (pair && (!best || pair->score > best->score)) best = pair;
+  }
+  return best;
+}
+
+bool FaceTracker::locate_eyes(const cv::Mat& bgr, Observation& obs) {
+  const auto t0 = Clock::now();
+  const double tes = templates_.eye_separation_px;
+  const double th_half_w = templates_.left.cols / 2.0, th_half_h = templates_.left.rows / 2.0;
+  std::optional<EyePair> best;
+  if (have_last_ && !(config_.recovery == Recovery::Cascade && lost_frames_ >= config_.cascade_after_lost)) {
+    const double es_guess = cv::norm(last_left_ - last_right_);
+    // The window grows with every lost frame (the paper's "recover when lost").
+    const double grow = 1.0 + lost_frames_;
+    const double k = es_guess / tes;
+    const cv::Rect window =
+        around(last_left_, last_right_, grow * config_.window_half_width_per_es * es_guess + k * th_half_w + 2,
+               grow * config_.window_half_height_per_es * es_guess + k * th_half_h + 2);
+    // Followed from the last pair while tracking (eye_roll_follow); the search on the frame
+    // the cold start cut the templates on starts level.
+    const double angle =
+        config_.eye_roll_follow && !obs.cold_started ? eye_line_angle_rad(last_left_, last_right_) : 0.0;
+    best = search_pair(bgr, window, es_guess, config_.scoring.max_separation_change, lost_frames_ > 0, angle);
+  } else if (config_.recovery == Recovery::Cascade || !have_last_) {
+    // Find the face again (or, with a profile, the first time) and match the actor's
+    // templates over its upper part at the scale the cascade suggests. A search from a
+    // cascade face or the whole frame starts level.
+    const double max_change = std::max(config_.scoring.max_separation_change, 0.5);
+    const auto tc = Clock::now();
+    std::vector<CascadeFace> faces;
+    if (config_.recovery_face == RecoveryFace::Actor) {
+      faces = find_faces(bgr, config_.recovery_eye_centres, obs);
+    } else if (auto face = find_face(bgr, config_.recovery_eye_centres, obs)) {
+      faces.push_back(*face);
+    }
+    obs.timings.cold_start_us += us_since(tc);
+    // With more than one person in shot, the face the actor's own templates match best is
+    // the actor's, wherever it is and however large (RecoveryFace::Actor).
+    for (const auto& face : faces) {
+      const double es_guess = cv::norm(face.left_eye_px - face.right_eye_px);
+      const cv::Rect window(face.face_px.x, face.face_px.y, face.face_px.width, face.face_px.height * 3 / 5);
+      const auto pair = search_pair(bgr, window, es_guess, max_change, true, 0.0);
+      if (pair && (!best || pair->score > best->score)) {
+        best = pair;
+        obs.cascade_face = face;
+      }
+    }
+    if (!faces.empty()) {
+      if (!best) obs.cascade_face = faces.front();
+    } else if (have_last_) {
+      best = search_pair(bgr, cv::Rect(0, 0, bgr.cols, bgr.rows), cv::norm(last_left_ - last_right_),
+                         config_.scoring.max_separation_change, true, 0.0);
+    } else if (neutral_.valid()) {
+      best = search_pair(bgr, cv::Rect(0, 0, bgr.cols, bgr.rows), neutral_.eye_separation_px, max_change, true, 0.0);
+    } else {
+      // Templates but nothing else (a profile without a neutral head) and no face from
+      // the cascades: the whole frame, at eye separations from 1× to ~4× the templates'.
+      const cv::Rect window(0, 0, bgr.cols, bgr.rows);
+      PairScoring scoring = config_.scoring;
+      scoring.max_separation_change = max_change;
+      std::optional<EyePair> first;
+      double es_guess = 0;
+      std::vector<EyeCandidate> lefts, rights;
+      for (double g = tes; g <= 4.5 * tes && g <= bgr.cols; g *= 1.5) {
+        scoring.expected_separation_px = g;
+        match_eyes(bgr, templates_, {window, tes / g, 4, config_.min_quality, config_.subpixel}, lefts, rights);
+        const auto pair = best_pair(lefts, rights, {}, scoring);
+        if (pair && (!first || pair->score > first->score)) {
+          first = pair;
+          es_guess = cv::norm(pair->left.centre_px - pair->right.centre_px);
+        }
+      }
+      best = search_pair(bgr, window, es_guess, max_change, true, 0.0);
+    }
   }
   obs.timings.eyes_us = us_since(t0);
   if (!best || best->score < config_.min_pair_score) return false;

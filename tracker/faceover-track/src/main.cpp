@@ -51,7 +51,7 @@ constexpr const char* kUsage =
     "  --max-frames    stop after N frames (live cameras run until Ctrl-C otherwise)\n"
     "  --set           a tracker option (docs/tracker.md): eye_centres=darkest|gradient,\n"
     "                  eye_refine=0|1, face_box_eyes=0|1, pose=paper|points|points_pitch|fused|cylinder,\n"
-    "                  recovery=widen|cascade, recovery_eye_centres=darkest|gradient,\n"
+    "                  recovery=widen|cascade, recovery_eye_centres=darkest|gradient, recovery_face=largest|actor,\n"
     "                  mouth_open=fixed|calibrated, mouth_neutral=first|lowest, mouth_margin=<ES>,\n"
     "                  nose_depth=<ES>, eye_offset=<ES>, eye_subpixel=0|1, eye_opening=0|1,\n"
     "                  eye_report=iris|match|mean,\n"

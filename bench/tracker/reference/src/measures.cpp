@@ -5,6 +5,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <opencv2/calib3d.hpp>
@@ -306,12 +307,48 @@ double F1::f1() const {
   return den > 0 ? 2.0 * true_pos / den : kNaN;
 }
 
+std::map<int, ReferenceFrame> actor_faces(const std::vector<ReferenceRow>& reference, cv::Size frame_size) {
+  std::map<int, std::vector<ReferenceFrame>> by_frame;
+  for (const auto& r : reference) {
+    const ReferenceFrame m = measure(r.landmarks, frame_size);
+    if (m.valid) by_frame[r.frame].push_back(m);
+  }
+  std::map<int, ReferenceFrame> actor;
+  std::optional<std::pair<int, ReferenceFrame>> last;
+  const auto mid = [](const ReferenceFrame& m) { return 0.5 * (m.left_eye_px + m.right_eye_px); };
+  for (const auto& [frame, faces] : by_frame) {
+    if (!last) {
+      const auto largest = std::max_element(faces.begin(), faces.end(), [](const auto& a, const auto& b) {
+        return a.eye_separation_px < b.eye_separation_px;
+      });
+      last = {frame, *largest};
+      actor[frame] = *largest;
+      continue;
+    }
+    const ReferenceFrame* nearest = nullptr;
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& m : faces) {
+      const double d = cv::norm(mid(m) - mid(last->second)) / last->second.eye_separation_px;
+      if (d < best) {
+        best = d;
+        nearest = &m;
+      }
+    }
+    if (best <= kActorStepEsPerFrame * (frame - last->first)) {
+      last = {frame, *nearest};
+      actor[frame] = *nearest;
+    }
+  }
+  return actor;
+}
+
 ClipScore score_clip(const std::vector<TrackerRow>& tracker, const std::vector<ReferenceRow>& reference,
                      cv::Size frame_size) {
   ClipScore s;
   s.frames = int(tracker.size());
-  std::map<int, std::vector<const ReferenceRow*>> by_frame;
-  for (const auto& r : reference) by_frame[r.frame].push_back(&r);
+  std::set<int> with_faces;  // frames where the reference has a valid face, the actor's or not
+  for (const auto& r : reference)
+    if (measure(r.landmarks, frame_size).valid) with_faces.insert(r.frame);
   std::vector<double> eye_err, roll_err, roll_signed, roll_t, roll_r, yaw_t, yaw_r, pitch_t, pitch_r, mouth_t, mouth_r, all_yaw, all_pitch;
   std::vector<double> nose_cue;  // the reference's nose offset on the frames of yaw_r
   std::vector<double> pitch5_t, pitch5_r, all_pitch5;  // against the reference's pitch without the chin
@@ -319,24 +356,18 @@ ClipScore score_clip(const std::vector<TrackerRow>& tracker, const std::vector<R
   // The wrinkle AUs need the clip's median face first: keep each reference frame's face and
   // the tracker's states (all 0 where it was not on that face).
   std::vector<std::pair<ReferenceFrame, TrackerRow>> au_frames;
+  const std::map<int, ReferenceFrame> actor = actor_faces(reference, frame_size);
   for (const auto& t : tracker) {
-    const auto it = by_frame.find(t.frame);
-    if (it == by_frame.end()) continue;
-    // The reference face this frame is scored against: nearest to the tracker's eyes.
-    std::optional<ReferenceFrame> ref;
-    double best = std::numeric_limits<double>::infinity();
-    for (const ReferenceRow* r : it->second) {
-      const ReferenceFrame m = measure(r->landmarks, frame_size);
-      if (!m.valid) continue;
-      const double d = t.found ? cv::norm(0.5 * (t.left_eye_px + t.right_eye_px) -
-                                          0.5 * (m.left_eye_px + m.right_eye_px)) / m.eye_separation_px
-                               : 0.0;
-      if (d < best) {
-        best = d;
-        ref = m;
-      }
+    if (!with_faces.count(t.frame)) continue;
+    const auto it = actor.find(t.frame);
+    if (it == actor.end()) {
+      ++s.frames_without_actor;
+      continue;
     }
-    if (!ref) continue;
+    const ReferenceFrame* ref = &it->second;
+    const double best = t.found ? cv::norm(0.5 * (t.left_eye_px + t.right_eye_px) -
+                                           0.5 * (ref->left_eye_px + ref->right_eye_px)) / ref->eye_separation_px
+                                : 0.0;
     ++s.reference_frames;
     if (ref->pose_valid) {
       all_yaw.push_back(ref->yaw_rad * kDeg);

@@ -73,9 +73,10 @@ int main(int argc, char** argv) {
       std::fprintf(stderr,
                    "tracker_score: %s: roll gain %.2f, roll bias %+.2f°; yaw gain %.2f, pitch gain %.2f (tracker° per reference°); against the "
                    "reference's pitch without the chin: gain %.2f, r %.2f (±%.1f); the reference's own nose offset "
-                   "against its yaw (a nose-offset yaw's ceiling): r %.2f\n",
+                   "against its yaw (a nose-offset yaw's ceiling): r %.2f; frames where the reference sees faces but not the actor's "
+                   "(not scored): %d\n",
                    c.name.c_str(), s.roll_gain, s.roll_bias_deg, s.yaw_gain, s.pitch_gain, s.pitch_no_chin_gain, s.pitch_no_chin_r,
-                   s.pitch_no_chin_range_deg, s.yaw_nose_ceiling_r);
+                   s.pitch_no_chin_range_deg, s.yaw_nose_ceiling_r, s.frames_without_actor);
       std::snprintf(frames, sizeof frames, "%d (ref %d)", s.frames, s.reference_frames);
       std::printf("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", c.name.c_str(), c.set.c_str(),
                   frames, cell(100 * s.coverage, "%.1f %%", s.coverage >= 0.99).c_str(),

@@ -187,6 +187,42 @@ TEST(ReferenceScoring, ClipScoreByHand) {
   EXPECT_EQ(s.au26.true_neg, 2);
 }
 
+// Issue 12 session 14: the face scored against is the actor's, followed by continuity,
+// not whichever reference face lies nearest the tracker.
+TEST(ReferenceScoring, TheActorIsTheFirstLargestFaceFollowedFrameToFrameAndABystanderIsNotIt) {
+  const cv::Size size(400, 300);
+  const auto actor_at = [](double mid_x) { return face({mid_x - 30, 100}, {mid_x + 30, 100}, 3); };  // ES 60
+  const Landmarks bystander = face({300, 100}, {340, 100}, 3);                                       // ES 40
+  std::vector<ReferenceRow> ref{
+      {0, 0, true, bystander},   {0, 1, true, actor_at(130)},  // the larger is the actor, whatever its index
+      {1, 0, true, actor_at(160)}, {1, 1, true, bystander},    // moved 0.5 ES: still the actor
+      {2, 0, true, bystander},                                  // the reference missed the actor
+      {3, 0, true, actor_at(250)},                              // 1.5 ES in two frames: the actor
+      {4, 0, true, actor_at(322)},                              // 1.2 ES in one frame: someone else
+  };
+  const auto actor = actor_faces(ref, size);
+  ASSERT_EQ(actor.size(), 3u);
+  for (const auto& [frame, mid_x] : {std::pair{0, 130.0}, std::pair{1, 160.0}, std::pair{3, 250.0}}) {
+    ASSERT_TRUE(actor.count(frame)) << frame;
+    EXPECT_NEAR(0.5 * (actor.at(frame).left_eye_px.x + actor.at(frame).right_eye_px.x), mid_x, 1e-9) << frame;
+  }
+  EXPECT_NEAR(actor.at(0).eye_separation_px, 60, 1e-9);
+
+  std::vector<TrackerRow> trk(5);
+  const double tracker_mid[] = {130, 320, 160, 250, 322};  // frame 1: on the bystander
+  for (int f = 0; f < 5; ++f) {
+    trk[size_t(f)].frame = f;
+    trk[size_t(f)].found = true;
+    trk[size_t(f)].right_eye_px = {tracker_mid[f] - 30, 100};
+    trk[size_t(f)].left_eye_px = {tracker_mid[f] + 30, 100};
+  }
+  const ClipScore s = score_clip(trk, ref, size);
+  EXPECT_EQ(s.frames_without_actor, 2);  // frames 2 and 4
+  EXPECT_EQ(s.reference_frames, 3);
+  EXPECT_EQ(s.scored_frames, 2);         // frames 0 and 3; frame 1 is on the bystander
+  EXPECT_DOUBLE_EQ(s.coverage, 2.0 / 3.0);
+}
+
 TEST(ReferenceScoring, GainsAreTheSlopesOfTheTrackersAnglesOnTheReferencesAndRTheirCorrelation) {
   const cv::Size size(640, 480);
   const double yaws[] = {4, -4, 0, 8, -8}, pitches[] = {-6, -3, 0, 5, 10};

@@ -258,8 +258,20 @@ class CascadeEyeDetector {
   /// chooses (eyes_from_face_box()), as Timm & Barth place their eye regions.
   std::optional<CascadeFace> detect(const cv::Mat& bgr, cv::Rect search_px = {}, bool gradient_centres = false,
                                     bool face_box_eyes = false);
+  /// Every face the face cascade finds, largest first, each with its eyes as detect()
+  /// places them: from the eye cascades or, where they fail and `face_box_eyes`, from the
+  /// face box. A face with neither is left out. Beyond the paper (issue 12 session 14):
+  /// what a re-find after a loss chooses among when more than one person is in shot
+  /// (RecoveryFace::Actor).
+  std::vector<CascadeFace> detect_all(const cv::Mat& bgr, cv::Rect search_px = {}, bool gradient_centres = false,
+                                      bool face_box_eyes = false);
 
  private:
+  /// The face cascade's boxes in source pixels, largest first.
+  std::vector<cv::Rect> faces(const cv::Mat& bgr, cv::Rect search_px);
+  /// One eye on each side of `face_px`'s upper half from the eye cascades, or nullopt.
+  std::optional<CascadeFace> eyes_in(const cv::Mat& bgr, cv::Rect face_px, bool gradient_centres);
+
   cv::CascadeClassifier face_, left_eye_, right_eye_;
 };
 

@@ -115,6 +115,13 @@ enum class Recovery : uint32_t {
   Cascade,          ///< beyond the paper: after `cascade_after_lost` frames re-find the face with the cascades
 };
 
+/// Which face Recovery::Cascade matches the actor's templates on when the cascades find
+/// more than one (a second presenter, a crowd behind the actor).
+enum class RecoveryFace : uint32_t {
+  Largest = 1,  ///< the largest face with eyes (what the cold start takes)
+  Actor,        ///< every face, keeping the one whose eye pair the actor's templates score best
+};
+
 /// How eye centres are placed (cold start and, with `refine_eyes_every_frame`, each frame).
 enum class EyeCentres : uint32_t {
   Darkest = 1,  ///< the darkest point of the grey image blurred at iris scale (refine_eye_centre)
@@ -198,6 +205,8 @@ struct TrackerConfig {
   /// other clips (docs/tracker.md). WidenWindow is the paper's.
   Recovery recovery = Recovery::Cascade;
   int cascade_after_lost = 3;
+  /// `recovery_face=largest|actor`. With one face in shot both are the same search.
+  RecoveryFace recovery_face = RecoveryFace::Actor;
   /// The locator Recovery::Cascade moves the cascades' eyes with (cascade eyes and the
   /// face-box fallback alike); only their separation (the matching's scale) is used there,
   /// the actor's templates then find the eyes. Darkest was a hard-coded leftover until issue
@@ -291,7 +300,7 @@ struct TrackerConfig {
 /// Sets one TrackerConfig field by name from text, for command lines and tools:
 /// `eye_centres` = darkest|gradient, `face_box_eyes` = 0|1, `eye_refine` = 0|1, `eye_subpixel` = 0|1 (the per-frame
 /// refinement's EyeCentreSearch::subpixel), `pose` = paper|points|points_pitch|fused|cylinder,
-/// `recovery` = widen|cascade, `recovery_eye_centres` = darkest|gradient, `mouth_open` = fixed|calibrated, `mouth_neutral` = first|lowest, `mouth_margin` = <ES>,
+/// `recovery` = widen|cascade, `recovery_eye_centres` = darkest|gradient, `recovery_face` = largest|actor, `mouth_open` = fixed|calibrated, `mouth_neutral` = first|lowest, `mouth_margin` = <ES>,
 /// `nose_depth` = <ES>, `eye_offset` = <ES>, `eye_opening` = 0|1, `eye_report` = iris|match|mean, `eye_refine_reach` = <ES> (the
 /// per-frame refinement's reach across the eye line, ±0.75× that up and down; 0 < r ≤ 0.5),
 /// `eye_refine_down` = <ES> (its reach below the matched eye alone, 0…0.5), `eye_roll_follow` = 0|1, `au12` = corners|crows,
@@ -348,6 +357,14 @@ class FaceTracker {
   /// The cascades, their eyes moved by `locator` (eye_centres at cold start,
   /// recovery_eye_centres after a loss); sets obs.cold_started and obs.cascade_face.
   std::optional<CascadeFace> find_face(const cv::Mat& bgr, EyeCentres locator, Observation& obs);
+  /// Every face the cascades find (CascadeEyeDetector::detect_all), largest first; sets
+  /// obs.cold_started and obs.cascade_face (the largest, until a pair chooses another).
+  std::vector<CascadeFace> find_faces(const cv::Mat& bgr, EyeCentres locator, Observation& obs);
+  /// The best-scoring eye pair of the actor's templates within `window` (clipped to the
+  /// frame), matched at the scale of `es_guess` (and around it with multi_scale, wider when
+  /// `lost_search`), the search turned by `angle_rad`; nullopt when nothing pairs.
+  std::optional<EyePair> search_pair(const cv::Mat& bgr, cv::Rect window, double es_guess, double max_change,
+                                     bool lost_search, double angle_rad);
   void measure(const cv::Mat& bgr, Observation& obs);
   /// Au12Source::LipCorners: AU12 from obs.lip_corners through au12_corners_.
   void read_au12_from_corners(Observation& obs);

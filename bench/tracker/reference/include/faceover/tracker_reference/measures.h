@@ -20,6 +20,7 @@
 
 #include <array>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -148,7 +149,10 @@ struct F1 {
 /// A clip's scores (docs/tracker.md lists the definitions).
 struct ClipScore {
   int frames = 0;               ///< frames of the clip (tracker CSV rows)
-  int reference_frames = 0;     ///< frames where the reference has a face
+  int reference_frames = 0;     ///< frames where the reference has the actor's face (actor_faces())
+  /// Frames where the reference has faces but none is the actor's (it missed the actor —
+  /// an arm across the face, motion blur — and saw only others): not scored.
+  int frames_without_actor = 0;
   int scored_frames = 0;        ///< reference face present and the tracker found one on it
   double coverage = 0;          ///< scored_frames / reference_frames
   double eye_median_es = 0, eye_p95_es = 0;  ///< per eye, pooled over both eyes
@@ -182,8 +186,25 @@ struct ClipScore {
 /// reference eye separations of the reference's; a face found elsewhere is a miss.
 inline constexpr double kOnFaceEs = 0.5;
 
-/// Scores a clip: for each frame the reference face nearest the tracker's eye midpoint
-/// (or, when the tracker found nothing, any), then the measures of ClipScore.
+/// How far the actor's face may move between two frames the reference sees it on: this
+/// many of its eye separations per frame elapsed. Set before any score was read: a
+/// close-up's head does not cross one eye separation in one frame (30 ES a second at
+/// 30 fps), while a bystander's face lies three and more away (facefilter_supporter's crowd).
+inline constexpr double kActorStepEsPerFrame = 1.0;
+
+/// The actor's face on each frame of the reference, followed by continuity: on the first
+/// frame with a valid face the largest (eye separation; the close-up camera's subject,
+/// the cold start's rule), on each later frame the valid face whose eye midpoint is
+/// nearest the actor's last one, if within kActorStepEsPerFrame × (frames since) of the
+/// last one's eye separations. A frame where the reference does not see the actor has no
+/// entry. Issue 12 session 14: scoring against the face nearest the tracker counted a
+/// tracker on the actor as lost where the reference had missed the actor and seen only a
+/// bystander, and a tracker on a bystander as found.
+std::map<int, ReferenceFrame> actor_faces(const std::vector<ReferenceRow>& reference, cv::Size frame_size);
+
+/// Scores a clip against the actor's face (actor_faces()) on each frame the reference
+/// sees it on, then the measures of ClipScore. A tracker whose eye midpoint lies further
+/// than kOnFaceEs from the actor's — on someone else — has not found the face.
 ClipScore score_clip(const std::vector<TrackerRow>& tracker, const std::vector<ReferenceRow>& reference,
                      cv::Size frame_size);
 
