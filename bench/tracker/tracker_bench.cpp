@@ -102,6 +102,14 @@ void BM_TrackUprightEyes(benchmark::State& state) {
   track_steady(state, cfg);
 }
 
+// The default without the search below the chosen pair (brow_check=0): what the brow
+// check costs (issue 12 session 14).
+void BM_TrackNoBrowCheck(benchmark::State& state) {
+  faceover::tracker::TrackerConfig cfg;
+  cfg.brow_check = false;
+  track_steady(state, cfg);
+}
+
 // Cold start: a fresh tracker (cascades already loaded) on one frame: Haar face + eyes,
 // template cut, then the first frame's measurements.
 void BM_ColdStart(benchmark::State& state) {
@@ -252,6 +260,7 @@ void BM_Recovery(benchmark::State& state) {
 BENCHMARK(BM_Track) SIZES->MinTime(1.0);
 BENCHMARK(BM_TrackEyeOpening) SIZES->MinTime(1.0);
 BENCHMARK(BM_TrackUprightEyes) SIZES->MinTime(1.0);
+BENCHMARK(BM_TrackNoBrowCheck) SIZES->MinTime(1.0);
 BENCHMARK(BM_TrackPaperConfig) SIZES->MinTime(1.0);
 BENCHMARK(BM_FrameCopy) SIZES->MinTime(0.5);
 BENCHMARK(BM_ColdStart) SIZES->Iterations(30);

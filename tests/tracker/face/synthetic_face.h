@@ -22,6 +22,7 @@ struct DrawnFace {
   double roll_deg = 0;            ///< image rotated counter-clockwise about head_centre
   double gaze_dx = 0;             ///< both irises moved right inside the eye whites (px, unrotated)
   double brow_raise = 0;          ///< both brows moved up from their 0.28 ES above the eyes (px, unrotated)
+  bool eyes_shut = false;         ///< squeezed shut: each eye a dark lid line on skin, no white, no iris
   cv::Scalar skin{120, 150, 205}, background{150, 160, 150};
 
   cv::Point2d bridge() const { return head_centre + cv::Point2d(feature_dx, feature_dy); }
@@ -47,8 +48,13 @@ struct DrawnFace {
     cv::ellipse(img, P(head_centre), head_axes, 0, 0, 360, skin, cv::FILLED, cv::LINE_AA);
     const double es = eye_separation;
     for (cv::Point2d e : {left_eye_unrotated(), right_eye_unrotated()}) {
-      cv::ellipse(img, P(e), cv::Size(int(0.2 * es), int(0.09 * es)), 0, 0, 360, {235, 235, 235}, cv::FILLED, cv::LINE_AA);
-      cv::circle(img, P(e + cv::Point2d(gaze_dx, 0)), int(0.08 * es), {40, 35, 30}, cv::FILLED, cv::LINE_AA);
+      if (eyes_shut) {
+        cv::ellipse(img, P(e), cv::Size(int(0.2 * es), int(0.03 * es)), 0, 0, 180, {60, 70, 95}, std::max(2, int(0.03 * es)),
+                    cv::LINE_AA);
+      } else {
+        cv::ellipse(img, P(e), cv::Size(int(0.2 * es), int(0.09 * es)), 0, 0, 360, {235, 235, 235}, cv::FILLED, cv::LINE_AA);
+        cv::circle(img, P(e + cv::Point2d(gaze_dx, 0)), int(0.08 * es), {40, 35, 30}, cv::FILLED, cv::LINE_AA);
+      }
       cv::ellipse(img, P(e + cv::Point2d(0, -0.28 * es - brow_raise)), cv::Size(int(0.22 * es), int(0.05 * es)), 0, 180, 360,
                   {40, 50, 70}, std::max(2, int(0.04 * es)), cv::LINE_AA);
     }

@@ -650,6 +650,59 @@ TEST(EyeRollFollow, ARollingHeadIsTrackedAtItsRollPastWhereThePapersSearchLosesI
   EXPECT_EQ(paper_found_past_slope, 0);
 }
 
+// Issue 12 session 14: eyes squeezed shut send the templates to the brows (on
+// facefilter's video they match there at 0.55–0.7); when the eyes open again they lie
+// further below than the window reaches, and the paper's search stays on the brows. The
+// brow check finds the eyes in the band below and goes back to them. The drawn brows are
+// eye-like (a light band with a dark blob: what the templates match) 0.45 ES above the eyes.
+TEST(BrowCheck, WhenTheEyesOpenUnderABrowPairTheTrackerGoesBackDownToThem) {
+  EXPECT_TRUE(TrackerConfig{}.brow_check);
+  testing::DrawnFace face;
+  face.size = {480, 400};
+  face.head_centre = {240, 220};
+  const double es = face.eye_separation, brow_es = 0.45;
+  ActorProfile p;
+  p.templates = cut_actor_templates(face.draw(), face.left_eye(), face.right_eye(), TrackerConfig{});
+  ASSERT_TRUE(p.templates.valid());
+  const auto with_brows = [&](testing::DrawnFace f) {
+    cv::Mat img = f.draw();
+    for (const cv::Point2d e : {f.left_eye(), f.right_eye()}) {
+      const cv::Point b(int(std::lround(e.x)), int(std::lround(e.y - brow_es * es)));
+      cv::ellipse(img, b, cv::Size(int(0.22 * es), int(0.08 * es)), 0, 0, 360, {200, 205, 215}, cv::FILLED, cv::LINE_AA);
+      cv::circle(img, b, int(0.07 * es), {45, 50, 60}, cv::FILLED, cv::LINE_AA);
+    }
+    return img;
+  };
+  testing::DrawnFace shut = face;
+  shut.eyes_shut = true;
+  const cv::Mat open_frame = with_brows(face), shut_frame = with_brows(shut);
+  TrackerConfig paper_cfg;
+  set_option(paper_cfg, "brow_check", "0");
+  EXPECT_FALSE(paper_cfg.brow_check);
+  EXPECT_THROW(set_option(paper_cfg, "brow_check", "2"), faceover::Error);
+  for (const bool check : {false, true}) {
+    SCOPED_TRACE(check ? "brow check" : "paper's search");
+    FaceTracker tracker(check ? TrackerConfig{} : paper_cfg, p);
+    Observation o = tracker.track(face.draw(), 0);
+    ASSERT_TRUE(o.found);
+    EXPECT_NEAR(o.left_iris_px.y, face.left_eye().y, 1.5);
+    for (int i = 0; i < 3; ++i) o = tracker.track(shut_frame, 0);
+    ASSERT_TRUE(o.found);  // on the brows: the eyes are shut
+    EXPECT_NEAR(o.left_iris_px.y, face.left_eye().y - brow_es * es, 2.0);
+    for (int i = 0; i < 3; ++i) {
+      o = tracker.track(open_frame, 0);
+      ASSERT_TRUE(o.found);
+    }
+    if (check) {
+      EXPECT_NEAR(o.left_iris_px.x, face.left_eye().x, 1.5);
+      EXPECT_NEAR(o.left_iris_px.y, face.left_eye().y, 1.5);
+      EXPECT_NEAR(o.right_iris_px.y, face.right_eye().y, 1.5);
+    } else {
+      EXPECT_NEAR(o.left_iris_px.y, face.left_eye().y - brow_es * es, 2.0);  // still on the brows
+    }
+  }
+}
+
 // BrowCue::Position (issue 12, not default): on a drawn face tracked from a profile's
 // templates, AU2 fires when the brows are raised 4 px (0.067 ES) and AU4 when they are
 // lowered 3 px (0.05 ES), each against the first frame; the face moved and rolled without

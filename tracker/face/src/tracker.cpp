@@ -118,6 +118,8 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
     c.eye_refine.down_per_es = d;
   } else if (key == "eye_roll_follow") {
     c.eye_roll_follow = flag();
+  } else if (key == "brow_check") {
+    c.brow_check = flag();
   } else if (key == "recovery_face") {
     if (value == "largest") c.recovery_face = RecoveryFace::Largest;
     else if (value == "actor") c.recovery_face = RecoveryFace::Actor;
@@ -285,6 +287,22 @@ bool FaceTracker::locate_eyes(const cv::Mat& bgr, Observation& obs) {
     const double angle =
         config_.eye_roll_follow && !obs.cold_started ? eye_line_angle_rad(last_left_, last_right_) : 0.0;
     best = search_pair(bgr, window, es_guess, config_.scoring.max_separation_change, lost_frames_ > 0, angle);
+    if (best && config_.brow_check) {
+      // A brow is a dark bar over an eye, and an eye has nothing eye-like just below it: a
+      // pair the templates score better in a band below the chosen one, scored against the
+      // same last pair, is the eyes under a brow pair.
+      const cv::Point2d l = best->left.centre_px, r = best->right.centre_px;
+      const double es = cv::norm(l - r);
+      const double a = eye_line_angle_rad(l, r);
+      const cv::Point2d down(-std::sin(a), std::cos(a));
+      const double d = config_.brow_check_down_per_es * es, h = config_.brow_check_half_per_es * es;
+      const cv::Rect below = around(l + d * down, r + d * down, h + k * th_half_w + 2, h + k * th_half_h + 2);
+      const auto lower =
+          search_pair(bgr, below, es_guess, config_.scoring.max_separation_change, lost_frames_ > 0, angle);
+      if (lower && lower->score > best->score && (lower->left.centre_px - l).dot(down) > 0.5 * d &&
+          (lower->right.centre_px - r).dot(down) > 0.5 * d)
+        best = lower;
+    }
   } else if (config_.recovery == Recovery::Cascade || !have_last_) {
     // Find the face again (or, with a profile, the first time) and match the actor's
     // templates over its upper part at the scale the cascade suggests. A search from a

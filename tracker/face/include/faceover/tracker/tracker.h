@@ -205,6 +205,16 @@ struct TrackerConfig {
   /// other clips (docs/tracker.md). WidenWindow is the paper's.
   Recovery recovery = Recovery::Cascade;
   int cascade_after_lost = 3;
+  /// Beyond the paper (issue 12 session 14, `brow_check=0|1`): after a tracked frame's pair
+  /// is chosen, the actor's templates are searched again in a band centred
+  /// `brow_check_down_per_es` below it (across the eye line, ±`brow_check_half_per_es` each
+  /// way), scored against the same last pair; a pair found there, both eyes more than half
+  /// the band's offset lower, with a higher score replaces the chosen one. Eyes squeezed shut
+  /// send the templates to the brows, and when they open the eyes lie beyond the window's
+  /// ±0.3 ES (facefilter's video, frames 33–39). 0.4 ES is where a brow sits over an eye,
+  /// not a fitted value. Costs a second, smaller eye search per tracked frame.
+  bool brow_check = true;
+  double brow_check_down_per_es = 0.4, brow_check_half_per_es = 0.2;
   /// `recovery_face=largest|actor`. With one face in shot both are the same search.
   RecoveryFace recovery_face = RecoveryFace::Actor;
   /// The locator Recovery::Cascade moves the cascades' eyes with (cascade eyes and the
@@ -300,7 +310,7 @@ struct TrackerConfig {
 /// Sets one TrackerConfig field by name from text, for command lines and tools:
 /// `eye_centres` = darkest|gradient, `face_box_eyes` = 0|1, `eye_refine` = 0|1, `eye_subpixel` = 0|1 (the per-frame
 /// refinement's EyeCentreSearch::subpixel), `pose` = paper|points|points_pitch|fused|cylinder,
-/// `recovery` = widen|cascade, `recovery_eye_centres` = darkest|gradient, `recovery_face` = largest|actor, `mouth_open` = fixed|calibrated, `mouth_neutral` = first|lowest, `mouth_margin` = <ES>,
+/// `recovery` = widen|cascade, `recovery_eye_centres` = darkest|gradient, `recovery_face` = largest|actor, `brow_check` = 0|1, `mouth_open` = fixed|calibrated, `mouth_neutral` = first|lowest, `mouth_margin` = <ES>,
 /// `nose_depth` = <ES>, `eye_offset` = <ES>, `eye_opening` = 0|1, `eye_report` = iris|match|mean, `eye_refine_reach` = <ES> (the
 /// per-frame refinement's reach across the eye line, ±0.75× that up and down; 0 < r ≤ 0.5),
 /// `eye_refine_down` = <ES> (its reach below the matched eye alone, 0…0.5), `eye_roll_follow` = 0|1, `au12` = corners|crows,
