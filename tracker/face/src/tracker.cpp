@@ -269,6 +269,26 @@ std::optional<EyePair> FaceTracker::search_pair(const cv::Mat& bgr, cv::Rect win
   return best;
 }
 
+std::optional<EyePair> FaceTracker::pair_under(const cv::Mat& bgr, const EyePair& chosen, double es_guess,
+                                               bool lost_search, double angle_rad) {
+  // A brow is a dark bar over an eye, and an eye has nothing eye-like just below it: a pair
+  // the templates score better in a band below the chosen one, scored against the same
+  // last pair (es_guess, angle_rad), is the eyes under a brow pair.
+  const cv::Point2d l = chosen.left.centre_px, r = chosen.right.centre_px;
+  const double es = cv::norm(l - r);
+  const double a = eye_line_angle_rad(l, r);
+  const cv::Point2d down(-std::sin(a), std::cos(a));
+  const double d = config_.brow_check_down_per_es * es, h = config_.brow_check_half_per_es * es;
+  const double k = es_guess / templates_.eye_separation_px;
+  const cv::Rect band = around(l + d * down, r + d * down, h + k * templates_.left.cols / 2.0 + 2,
+                               h + k * templates_.left.rows / 2.0 + 2);
+  const auto lower = search_pair(bgr, band, es_guess, config_.scoring.max_separation_change, lost_search, angle_rad);
+  if (lower && lower->score > chosen.score && (lower->left.centre_px - l).dot(down) > 0.5 * d &&
+      (lower->right.centre_px - r).dot(down) > 0.5 * d)
+    return lower;
+  return std::nullopt;
+}
+
 bool FaceTracker::locate_eyes(const cv::Mat& bgr, Observation& obs) {
   const auto t0 = Clock::now();
   const double tes = templates_.eye_separation_px;
@@ -288,20 +308,7 @@ bool FaceTracker::locate_eyes(const cv::Mat& bgr, Observation& obs) {
         config_.eye_roll_follow && !obs.cold_started ? eye_line_angle_rad(last_left_, last_right_) : 0.0;
     best = search_pair(bgr, window, es_guess, config_.scoring.max_separation_change, lost_frames_ > 0, angle);
     if (best && config_.brow_check) {
-      // A brow is a dark bar over an eye, and an eye has nothing eye-like just below it: a
-      // pair the templates score better in a band below the chosen one, scored against the
-      // same last pair, is the eyes under a brow pair.
-      const cv::Point2d l = best->left.centre_px, r = best->right.centre_px;
-      const double es = cv::norm(l - r);
-      const double a = eye_line_angle_rad(l, r);
-      const cv::Point2d down(-std::sin(a), std::cos(a));
-      const double d = config_.brow_check_down_per_es * es, h = config_.brow_check_half_per_es * es;
-      const cv::Rect below = around(l + d * down, r + d * down, h + k * th_half_w + 2, h + k * th_half_h + 2);
-      const auto lower =
-          search_pair(bgr, below, es_guess, config_.scoring.max_separation_change, lost_frames_ > 0, angle);
-      if (lower && lower->score > best->score && (lower->left.centre_px - l).dot(down) > 0.5 * d &&
-          (lower->right.centre_px - r).dot(down) > 0.5 * d)
-        best = lower;
+      if (auto eyes = pair_under(bgr, *best, es_guess, lost_frames_ > 0, angle)) best = eyes;
     }
   } else if (config_.recovery == Recovery::Cascade || !have_last_) {
     // Find the face again (or, with a profile, the first time) and match the actor's

@@ -375,6 +375,11 @@ class FaceTracker {
   /// `lost_search`), the search turned by `angle_rad`; nullopt when nothing pairs.
   std::optional<EyePair> search_pair(const cv::Mat& bgr, cv::Rect window, double es_guess, double max_change,
                                      bool lost_search, double angle_rad);
+  /// TrackerConfig::brow_check: the pair search_pair() finds in the band below `chosen`
+  /// with the same last pair, when it scores better and both its eyes are lower; nullopt
+  /// otherwise (`chosen` stands).
+  std::optional<EyePair> pair_under(const cv::Mat& bgr, const EyePair& chosen, double es_guess, bool lost_search,
+                                    double angle_rad);
   void measure(const cv::Mat& bgr, Observation& obs);
   /// Au12Source::LipCorners: AU12 from obs.lip_corners through au12_corners_.
   void read_au12_from_corners(Observation& obs);
