@@ -252,6 +252,24 @@ void write_reference_csv(const std::filesystem::path& path, cv::Size s, const st
   faceover::write_file_atomic(path, out);
 }
 
+void write_frame_scores_csv(const std::filesystem::path& path, const std::vector<FrameScore>& frames) {
+  std::string out =
+      "frame,actor_seen,found,on_face,midpoint_error_es,left_error_es,right_error_es,left_along_es,left_across_es,"
+      "right_along_es,right_across_es,roll_deg,reference_roll_deg,yaw_deg,reference_yaw_deg,pitch_deg,"
+      "reference_pitch_deg,reference_pose_valid,mouth_height,reference_lip_gap,au26,lips_apart\n";
+  char buf[512];
+  for (const auto& f : frames) {
+    std::snprintf(buf, sizeof buf,
+                  "%d,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%.4f,%.4f,%d,%d\n",
+                  f.frame, int(f.actor_seen), int(f.found), int(f.on_face), f.midpoint_error_es, f.left_error_es,
+                  f.right_error_es, f.left_along_es, f.left_across_es, f.right_along_es, f.right_across_es, f.roll_deg,
+                  f.reference_roll_deg, f.yaw_deg, f.reference_yaw_deg, f.pitch_deg, f.reference_pitch_deg,
+                  int(f.reference_pose_valid), f.mouth_height, f.reference_lip_gap, int(f.au26), int(f.lips_apart));
+    out += buf;
+  }
+  faceover::write_file_atomic(path, out);
+}
+
 // ---------------------------------------------------------------------------------------
 
 double median(std::vector<double> v) { return percentile(std::move(v), 50.0); }
@@ -343,7 +361,7 @@ std::map<int, ReferenceFrame> actor_faces(const std::vector<ReferenceRow>& refer
 }
 
 ClipScore score_clip(const std::vector<TrackerRow>& tracker, const std::vector<ReferenceRow>& reference,
-                     cv::Size frame_size) {
+                     cv::Size frame_size, std::vector<FrameScore>* frames) {
   ClipScore s;
   s.frames = int(tracker.size());
   std::set<int> with_faces;  // frames where the reference has a valid face, the actor's or not
@@ -360,6 +378,13 @@ ClipScore score_clip(const std::vector<TrackerRow>& tracker, const std::vector<R
   for (const auto& t : tracker) {
     if (!with_faces.count(t.frame)) continue;
     const auto it = actor.find(t.frame);
+    FrameScore* fs = nullptr;
+    if (frames) {
+      frames->push_back({});
+      fs = &frames->back();
+      fs->frame = t.frame;
+      fs->found = t.found;
+    }
     if (it == actor.end()) {
       ++s.frames_without_actor;
       continue;
@@ -368,6 +393,33 @@ ClipScore score_clip(const std::vector<TrackerRow>& tracker, const std::vector<R
     const double best = t.found ? cv::norm(0.5 * (t.left_eye_px + t.right_eye_px) -
                                            0.5 * (ref->left_eye_px + ref->right_eye_px)) / ref->eye_separation_px
                                 : 0.0;
+    if (fs) {
+      fs->actor_seen = true;
+      fs->on_face = t.found && best <= kOnFaceEs;
+      fs->midpoint_error_es = best;
+      fs->roll_deg = t.roll_deg;
+      fs->reference_roll_deg = ref->roll_rad * kDeg;
+      fs->yaw_deg = t.yaw_deg;
+      fs->pitch_deg = t.pitch_deg;
+      fs->reference_pose_valid = ref->pose_valid;
+      fs->reference_yaw_deg = ref->yaw_rad * kDeg;
+      fs->reference_pitch_deg = ref->pitch_rad * kDeg;
+      fs->mouth_height = t.mouth_height;
+      fs->reference_lip_gap = ref->lip_gap;
+      fs->au26 = t.au26 != 0;
+      fs->lips_apart = ref->lips_apart;
+      if (fs->on_face) {
+        const double es = ref->eye_separation_px;
+        const cv::Point2d along = (ref->left_eye_px - ref->right_eye_px) / es, across(-along.y, along.x);
+        const cv::Point2d dl = (t.left_eye_px - ref->left_eye_px) / es, dr = (t.right_eye_px - ref->right_eye_px) / es;
+        fs->left_error_es = cv::norm(dl);
+        fs->right_error_es = cv::norm(dr);
+        fs->left_along_es = dl.dot(along);
+        fs->left_across_es = dl.dot(across);
+        fs->right_along_es = dr.dot(along);
+        fs->right_across_es = dr.dot(across);
+      }
+    }
     ++s.reference_frames;
     if (ref->pose_valid) {
       all_yaw.push_back(ref->yaw_rad * kDeg);

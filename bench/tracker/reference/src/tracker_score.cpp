@@ -1,7 +1,10 @@
 // tracker_score — scores faceover-track CSVs against face_reference CSVs and prints one
 // Markdown table row per clip (issue 12's measures, measures.h; docs/tracker.md).
 //
-//   tracker_score --clip <name> <set> <tracker.csv> <reference.csv> [--clip ...]
+//   tracker_score [--frames <dir>] --clip <name> <set> <tracker.csv> <reference.csv> [--clip ...]
+//
+// With --frames, each clip's per-frame scores (measures.h FrameScore) are also written to
+// <dir>/<name>.frames.csv, so a cell can be traced to its frames.
 //
 // A cell that misses the issue's bar is marked with '✗'; yaw and pitch correlations are
 // held to the bar only where the reference's head moves more than ±5° (the range after
@@ -10,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -32,17 +36,24 @@ int main(int argc, char** argv) {
   struct Clip {
     std::string name, set, tracker, reference;
   };
+  const char* usage =
+      "usage: tracker_score [--frames <dir>] --clip <name> <set> <tracker.csv> <reference.csv> [--clip ...]\n";
   std::vector<Clip> clips;
+  std::string frames_dir;
   for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--frames" && i + 1 < argc) {
+      frames_dir = argv[++i];
+      continue;
+    }
     if (std::string(argv[i]) != "--clip" || i + 4 >= argc) {
-      std::fprintf(stderr, "usage: tracker_score --clip <name> <set> <tracker.csv> <reference.csv> [--clip ...]\n");
+      std::fputs(usage, stderr);
       return 2;
     }
     clips.push_back({argv[i + 1], argv[i + 2], argv[i + 3], argv[i + 4]});
     i += 4;
   }
   if (clips.empty()) {
-    std::fprintf(stderr, "usage: tracker_score --clip <name> <set> <tracker.csv> <reference.csv> [--clip ...]\n");
+    std::fputs(usage, stderr);
     return 2;
   }
   std::printf("| clip | set | frames | face found | eye median ES | eye p95 ES | eyes ≤ 0.10 ES | roll median ° |"
@@ -63,7 +74,9 @@ int main(int argc, char** argv) {
       cv::Size size;
       const auto ref = read_reference_csv(c.reference, &size);
       const auto trk = read_tracker_csv(c.tracker);
-      const ClipScore s = score_clip(trk, ref, size);
+      std::vector<FrameScore> per_frame;
+      const ClipScore s = score_clip(trk, ref, size, frames_dir.empty() ? nullptr : &per_frame);
+      if (!frames_dir.empty()) write_frame_scores_csv(std::filesystem::path(frames_dir) / (c.name + ".frames.csv"), per_frame);
       const bool yaw_moves = s.yaw_range_deg > 5, pitch_moves = s.pitch_range_deg > 5;
       char yaw[64], pitch[64], frames[64];
       std::snprintf(yaw, sizeof yaw, "%s (±%.1f)", cell(s.yaw_r, "%.2f", !yaw_moves || s.yaw_r >= 0.9).c_str(),

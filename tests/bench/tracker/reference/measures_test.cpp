@@ -4,6 +4,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
+
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
@@ -185,6 +188,34 @@ TEST(ReferenceScoring, ClipScoreByHand) {
   EXPECT_EQ(s.au26.false_neg, 1);
   EXPECT_EQ(s.au26.false_pos, 0);
   EXPECT_EQ(s.au26.true_neg, 2);
+
+  // The same frames one by one (FrameScore), and as the CSV tracker_score --frames writes.
+  std::vector<FrameScore> frames;
+  const ClipScore again = score_clip(trk, ref, size, &frames);
+  EXPECT_EQ(again.scored_frames, s.scored_frames);
+  ASSERT_EQ(frames.size(), 4u);
+  EXPECT_TRUE(frames[0].on_face && frames[1].on_face);
+  EXPECT_FALSE(frames[2].found || frames[2].on_face);
+  EXPECT_TRUE(frames[3].found && !frames[3].on_face);
+  EXPECT_NEAR(frames[3].midpoint_error_es, 1.0, 1e-9);
+  EXPECT_NEAR(frames[0].midpoint_error_es, 0.025, 1e-9);  // one eye 0.05 off moves the midpoint half that
+  EXPECT_NEAR(frames[0].left_error_es, 0.05, 1e-9);
+  EXPECT_NEAR(frames[0].left_along_es, 0.05, 1e-9);   // 3 px towards the image's right
+  EXPECT_NEAR(frames[0].left_across_es, 0.0, 1e-9);
+  EXPECT_NEAR(frames[1].right_across_es, 0.12, 1e-9);  // 7.2 px down
+  EXPECT_NEAR(frames[1].right_along_es, 0.0, 1e-9);
+  EXPECT_DOUBLE_EQ(frames[0].roll_deg, 1.0);
+  EXPECT_TRUE(frames[1].au26 && frames[1].lips_apart);
+  const auto path = std::filesystem::temp_directory_path() / ("frames_" + std::to_string(::getpid()) + ".csv");
+  write_frame_scores_csv(path, frames);
+  std::ifstream in(path);
+  std::string header, row0;
+  std::getline(in, header);
+  std::getline(in, row0);
+  EXPECT_EQ(header.rfind("frame,actor_seen,found,on_face,midpoint_error_es,left_error_es,", 0), 0u) << header;
+  EXPECT_EQ(row0.rfind("0,1,1,1,0.0250,0.0500,0.0000,0.0500,0.0000,", 0), 0u) << row0;
+  std::filesystem::remove(path);
+  EXPECT_THROW(write_frame_scores_csv("/nonexistent/dir/frames.csv", frames), faceover::Error);
 }
 
 // Issue 12 session 14: the face scored against is the actor's, followed by continuity,

@@ -202,10 +202,35 @@ inline constexpr double kActorStepEsPerFrame = 1.0;
 /// bystander, and a tracker on a bystander as found.
 std::map<int, ReferenceFrame> actor_faces(const std::vector<ReferenceRow>& reference, cv::Size frame_size);
 
+/// One frame of a scored clip, what ClipScore pools (issue 12 session 14): so that a cell
+/// can be traced to its frames without a script of one's own. Angles in degrees with the
+/// tracker's MPEG-4 signs, lengths in the reference's eye separations.
+struct FrameScore {
+  int frame = 0;
+  bool actor_seen = false;   ///< the reference has the actor's face (actor_faces()); nothing else is set when not
+  bool found = false;        ///< the tracker found a face
+  bool on_face = false;      ///< found, its eye midpoint within kOnFaceEs of the actor's: a scored frame
+  double midpoint_error_es = 0;  ///< the eye midpoints' distance (0 when not found)
+  /// Per eye (on_face only): |tracker − reference|, and its parts along the reference's eye
+  /// line (+ towards the subject's left, the image's right) and across it (+ down).
+  double left_error_es = 0, right_error_es = 0;
+  double left_along_es = 0, left_across_es = 0, right_along_es = 0, right_across_es = 0;
+  double roll_deg = 0, reference_roll_deg = 0;
+  double yaw_deg = 0, reference_yaw_deg = 0, pitch_deg = 0, reference_pitch_deg = 0;
+  bool reference_pose_valid = false;
+  double mouth_height = 0, reference_lip_gap = 0;
+  bool au26 = false, lips_apart = false;
+};
+
 /// Scores a clip against the actor's face (actor_faces()) on each frame the reference
 /// sees it on, then the measures of ClipScore. A tracker whose eye midpoint lies further
-/// than kOnFaceEs from the actor's — on someone else — has not found the face.
+/// than kOnFaceEs from the actor's — on someone else — has not found the face. With
+/// `frames`, also one FrameScore per tracker row on a frame where the reference has a face.
 ClipScore score_clip(const std::vector<TrackerRow>& tracker, const std::vector<ReferenceRow>& reference,
-                     cv::Size frame_size);
+                     cv::Size frame_size, std::vector<FrameScore>* frames = nullptr);
+
+/// Writes FrameScores as a CSV with a header line (atomically; columns named as the fields).
+/// Throws faceover::Error naming the file when it cannot be written.
+void write_frame_scores_csv(const std::filesystem::path& path, const std::vector<FrameScore>& frames);
 
 }  // namespace faceover::tracker_reference
