@@ -334,14 +334,14 @@ bool FaceTracker::locate_eyes(const cv::Mat& bgr, Observation& obs) {
         obs.cascade_face = face;
       }
     }
-    if (!faces.empty()) {
-      if (!best) obs.cascade_face = faces.front();
-    } else if (have_last_) {
+    // No face (obs.cascade_face, set by find_face/find_faces, stays the largest when none
+    // pairs): the whole frame.
+    if (faces.empty() && have_last_) {
       best = search_pair(bgr, cv::Rect(0, 0, bgr.cols, bgr.rows), cv::norm(last_left_ - last_right_),
                          config_.scoring.max_separation_change, true, 0.0);
-    } else if (neutral_.valid()) {
+    } else if (faces.empty() && neutral_.valid()) {
       best = search_pair(bgr, cv::Rect(0, 0, bgr.cols, bgr.rows), neutral_.eye_separation_px, max_change, true, 0.0);
-    } else {
+    } else if (faces.empty()) {
       // Templates but nothing else (a profile without a neutral head) and no face from
       // the cascades: the whole frame, at eye separations from 1× to ~4× the templates'.
       const cv::Rect window(0, 0, bgr.cols, bgr.rows);

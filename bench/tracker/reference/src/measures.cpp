@@ -5,7 +5,6 @@
 #include <fstream>
 #include <limits>
 #include <map>
-#include <set>
 #include <sstream>
 
 #include <opencv2/calib3d.hpp>
@@ -325,12 +324,20 @@ double F1::f1() const {
   return den > 0 ? 2.0 * true_pos / den : kNaN;
 }
 
-std::map<int, ReferenceFrame> actor_faces(const std::vector<ReferenceRow>& reference, cv::Size frame_size) {
+namespace {
+
+/// Every valid reference face, measured once, by frame.
+std::map<int, std::vector<ReferenceFrame>> valid_faces_by_frame(const std::vector<ReferenceRow>& reference,
+                                                                cv::Size frame_size) {
   std::map<int, std::vector<ReferenceFrame>> by_frame;
   for (const auto& r : reference) {
     const ReferenceFrame m = measure(r.landmarks, frame_size);
     if (m.valid) by_frame[r.frame].push_back(m);
   }
+  return by_frame;
+}
+
+std::map<int, ReferenceFrame> actor_of(const std::map<int, std::vector<ReferenceFrame>>& by_frame) {
   std::map<int, ReferenceFrame> actor;
   std::optional<std::pair<int, ReferenceFrame>> last;
   const auto mid = [](const ReferenceFrame& m) { return 0.5 * (m.left_eye_px + m.right_eye_px); };
@@ -360,13 +367,18 @@ std::map<int, ReferenceFrame> actor_faces(const std::vector<ReferenceRow>& refer
   return actor;
 }
 
+}  // namespace
+
+std::map<int, ReferenceFrame> actor_faces(const std::vector<ReferenceRow>& reference, cv::Size frame_size) {
+  return actor_of(valid_faces_by_frame(reference, frame_size));
+}
+
 ClipScore score_clip(const std::vector<TrackerRow>& tracker, const std::vector<ReferenceRow>& reference,
                      cv::Size frame_size, std::vector<FrameScore>* frames) {
   ClipScore s;
   s.frames = int(tracker.size());
-  std::set<int> with_faces;  // frames where the reference has a valid face, the actor's or not
-  for (const auto& r : reference)
-    if (measure(r.landmarks, frame_size).valid) with_faces.insert(r.frame);
+  // Frames where the reference has a valid face, the actor's or not, each measured once.
+  const std::map<int, std::vector<ReferenceFrame>> with_faces = valid_faces_by_frame(reference, frame_size);
   std::vector<double> eye_err, roll_err, roll_signed, roll_t, roll_r, yaw_t, yaw_r, pitch_t, pitch_r, mouth_t, mouth_r, all_yaw, all_pitch;
   std::vector<double> nose_cue;  // the reference's nose offset on the frames of yaw_r
   std::vector<double> pitch5_t, pitch5_r, all_pitch5;  // against the reference's pitch without the chin
@@ -374,7 +386,7 @@ ClipScore score_clip(const std::vector<TrackerRow>& tracker, const std::vector<R
   // The wrinkle AUs need the clip's median face first: keep each reference frame's face and
   // the tracker's states (all 0 where it was not on that face).
   std::vector<std::pair<ReferenceFrame, TrackerRow>> au_frames;
-  const std::map<int, ReferenceFrame> actor = actor_faces(reference, frame_size);
+  const std::map<int, ReferenceFrame> actor = actor_of(with_faces);
   for (const auto& t : tracker) {
     if (!with_faces.count(t.frame)) continue;
     const auto it = actor.find(t.frame);
