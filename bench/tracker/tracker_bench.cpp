@@ -110,6 +110,22 @@ void BM_TrackNoBrowCheck(benchmark::State& state) {
   track_steady(state, cfg);
 }
 
+// The default without the recheck (recheck=0): what the once-a-second look for the
+// actor's face costs on average (issue 12 session 15).
+void BM_TrackNoRecheck(benchmark::State& state) {
+  faceover::tracker::TrackerConfig cfg;
+  cfg.recheck_every_frames = 0;
+  track_steady(state, cfg);
+}
+
+// A recheck on every frame (recheck=1): what one recheck frame costs, the face cascade over
+// the whole frame and the templates over each face it finds.
+void BM_TrackRecheckEveryFrame(benchmark::State& state) {
+  faceover::tracker::TrackerConfig cfg;
+  cfg.recheck_every_frames = 1;
+  track_steady(state, cfg);
+}
+
 // Cold start: a fresh tracker (cascades already loaded) on one frame: Haar face + eyes,
 // template cut, then the first frame's measurements.
 void BM_ColdStart(benchmark::State& state) {
@@ -261,6 +277,8 @@ BENCHMARK(BM_Track) SIZES->MinTime(1.0);
 BENCHMARK(BM_TrackEyeOpening) SIZES->MinTime(1.0);
 BENCHMARK(BM_TrackUprightEyes) SIZES->MinTime(1.0);
 BENCHMARK(BM_TrackNoBrowCheck) SIZES->MinTime(1.0);
+BENCHMARK(BM_TrackNoRecheck) SIZES->MinTime(1.0);
+BENCHMARK(BM_TrackRecheckEveryFrame) SIZES->MinTime(1.0);
 BENCHMARK(BM_TrackPaperConfig) SIZES->MinTime(1.0);
 BENCHMARK(BM_FrameCopy) SIZES->MinTime(0.5);
 BENCHMARK(BM_ColdStart) SIZES->Iterations(30);

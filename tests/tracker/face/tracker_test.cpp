@@ -703,6 +703,128 @@ TEST(BrowCheck, WhenTheEyesOpenUnderABrowPairTheTrackerGoesBackDownToThem) {
   }
 }
 
+// Issue 12 session 15, TrackerConfig::neutral_scale_limit: a drawn face coming closer by
+// 10 % a frame, well inside the per-frame limit (35 %), is followed while its eye separation
+// stays within 2× the neutral frame's and not beyond; with the bound off (`neutral_scale=0`)
+// it is followed all the way.
+TEST(NeutralScale, AFaceGrowingPastTwiceTheNeutralSeparationIsNoLongerFollowed) {
+  EXPECT_EQ(TrackerConfig{}.neutral_scale_limit, 2.0);
+  const auto face_at = [](double es) {
+    testing::DrawnFace f;
+    f.size = {640, 640};
+    f.head_centre = {320, 330};
+    const double k = es / f.eye_separation;
+    f.eye_separation = es;
+    f.head_axes = cv::Size(int(75 * k), int(95 * k));
+    f.feature_dy *= k;
+    return f;
+  };
+  ActorProfile p;
+  const testing::DrawnFace first = face_at(60);
+  p.templates = cut_actor_templates(first.draw(), first.left_eye(), first.right_eye(), TrackerConfig{});
+  ASSERT_TRUE(p.templates.valid());
+  TrackerConfig off;
+  set_option(off, "neutral_scale", "0");
+  EXPECT_EQ(off.neutral_scale_limit, 0.0);
+  EXPECT_THROW(set_option(off, "neutral_scale", "0.5"), faceover::Error);
+  for (const bool bounded : {true, false}) {
+    SCOPED_TRACE(bounded ? "neutral_scale=2" : "neutral_scale=0");
+    FaceTracker tracker(bounded ? TrackerConfig{} : off, p);
+    for (int i = 0; i <= 9; ++i) {
+      const double es = 60 * std::pow(1.1, i);  // 60 … 141.5 px; 2× the neutral is 120
+      const testing::DrawnFace f = face_at(es);
+      const Observation o = tracker.track(f.draw(), 0);
+      if (i == 0) {
+        ASSERT_NEAR(tracker.neutral_eye_separation_px(), 60, 1.5);
+      }
+      const bool within = es <= 2 * 60 - 3;  // the last frame inside, 116.9 px, and the first outside, 128.6
+      if (bounded && !within) {
+        EXPECT_FALSE(o.found) << "frame " << i << ", ES " << es;
+      } else {
+        ASSERT_TRUE(o.found) << "frame " << i << ", ES " << es;
+        EXPECT_NEAR(o.left_iris_px.x, f.left_eye().x, 0.05 * es) << "frame " << i;
+        EXPECT_NEAR(o.right_iris_px.y, f.right_eye().y, 0.05 * es) << "frame " << i;
+      }
+    }
+  }
+}
+
+// Issue 12 session 15, TrackerConfig::recheck_every_frames. The pair is led off the eyes
+// onto a decoy: the actor's own eyes (cap12, frame 0), blurred, left where they were on a
+// blank frame. Then the actor comes back 2 ES to the side with the decoy still in place.
+// The decoy matches above min_quality and the window around it holds nothing better, so
+// with the recheck off the tracker stays on it; with it on, the face cascade's face is
+// searched at the first recheck and the pair goes back to the eyes.
+TEST(Recheck, APairLedOffTheEyesGoesBackToTheActorsFaceAtTheNextRecheck) {
+  cv::Mat first;
+  {
+    cv::VideoCapture cap(footage());
+    ASSERT_TRUE(cap.isOpened()) << "cannot read " << footage() << " (run scripts/fetch-test-data)";
+    ASSERT_TRUE(cap.read(first));
+  }
+  TrackerConfig off;
+  set_option(off, "recheck", "0");
+  EXPECT_EQ(off.recheck_every_frames, 0);
+  EXPECT_THROW(set_option(off, "recheck", "2.5"), faceover::Error);
+  EXPECT_THROW(set_option(off, "recheck", "-1"), faceover::Error);
+  EXPECT_EQ(TrackerConfig{}.recheck_every_frames, 25);
+  for (const bool recheck : {false, true}) {
+    SCOPED_TRACE(recheck ? "recheck=25" : "recheck=0");
+    FaceTracker tracker(recheck ? TrackerConfig{} : off);
+    const Observation cold = tracker.track(first, 0);
+    ASSERT_TRUE(cold.templates_cut && cold.found);
+    const cv::Point2d l = cold.left_iris_px, r = cold.right_iris_px;
+    const double es = cv::norm(l - r);
+    const cv::Scalar grey(90, 110, 130);
+    // The decoy: each eye's patch, 0.8 × 0.5 ES, blurred (σ 0.15 ES: it matches at 0.6–0.7,
+    // as the curtain did on the gaze-detection clip), on a blank frame of twice the width.
+    const cv::Size canvas(first.cols * 2, first.rows);
+    cv::Mat decoy(canvas, CV_8UC3, grey);
+    for (const cv::Point2d e : {l, r}) {
+      const cv::Rect patch(int(e.x - 0.4 * es), int(e.y - 0.25 * es), int(0.8 * es), int(0.5 * es));
+      cv::Mat blurred;
+      cv::GaussianBlur(first(patch), blurred, {0, 0}, 0.15 * es);
+      blurred.copyTo(decoy(patch));
+    }
+    for (int i = 0; i < 3; ++i) {
+      const Observation o = tracker.track(decoy, 0);
+      ASSERT_TRUE(o.found) << "the decoy is followed";
+      ASSERT_LT(cv::norm(o.left_iris_px - l), 0.1 * es);
+    }
+    // The actor, 2 ES to the right, behind the decoy.
+    const int shift = int(std::lround(2 * es));
+    cv::Mat back(canvas, CV_8UC3, grey);
+    first.copyTo(back(cv::Rect(shift, 0, first.cols, first.rows)));
+    for (const cv::Point2d e : {l, r}) {
+      const cv::Rect patch(int(e.x - 0.4 * es), int(e.y - 0.25 * es), int(0.8 * es), int(0.5 * es));
+      decoy(patch).copyTo(back(patch));
+    }
+    const cv::Point2d want_l = l + cv::Point2d(shift, 0), want_r = r + cv::Point2d(shift, 0);
+    int on_eyes = 0, rechecked = 0;
+    Observation o;
+    for (int i = 0; i < 30; ++i) {
+      o = tracker.track(back, 0);
+      ASSERT_TRUE(o.found);
+      rechecked += o.rechecked;
+      if (o.rechecked) {
+        ASSERT_TRUE(o.cascade_face.has_value());
+        EXPECT_TRUE(o.cascade_face->face_px.contains(want_l) && o.cascade_face->face_px.contains(want_r));
+      }
+      on_eyes += cv::norm(o.left_iris_px - want_l) < 0.1 * es && cv::norm(o.right_iris_px - want_r) < 0.1 * es;
+    }
+    if (recheck) {
+      EXPECT_EQ(rechecked, 1);
+      EXPECT_GE(on_eyes, 30 - 25 + 3);  // back by the first recheck (25 tracked frames after the cold start)
+      EXPECT_LT(cv::norm(o.left_iris_px - want_l), 0.1 * es);
+      EXPECT_LT(cv::norm(o.right_iris_px - want_r), 0.1 * es);
+    } else {
+      EXPECT_EQ(rechecked, 0);
+      EXPECT_EQ(on_eyes, 0);
+      EXPECT_LT(cv::norm(o.left_iris_px - l), 0.2 * es);  // still on the (blurred) decoy
+    }
+  }
+}
+
 // BrowCue::Position (issue 12, not default): on a drawn face tracked from a profile's
 // templates, AU2 fires when the brows are raised 4 px (0.067 ES) and AU4 when they are
 // lowered 3 px (0.05 ES), each against the first frame; the face moved and rolled without
@@ -864,21 +986,25 @@ TEST(FaceTrackerRecovery, TheCascadesAfterALossUseTheRecoverysNamedEyeLocator) {
   EXPECT_THROW(set_option(c, "recovery_eye_centres", "same"), faceover::Error);
 }
 
+// cap12's frame 0 (the cold start's) and frame 40, with frame 40's hand-marked truth.
+void read_frames_0_and_40(cv::Mat& first, cv::Mat& frame40, Truth& t) {
+  const auto truth = load_truth();
+  ASSERT_TRUE(truth.count(40));
+  t = truth.at(40);
+  cv::VideoCapture cap(footage());
+  ASSERT_TRUE(cap.isOpened()) << "cannot read " << footage() << " (run scripts/fetch-test-data)";
+  for (int i = 0; i <= 40; ++i) ASSERT_TRUE(cap.read(i == 0 ? first : frame40));
+}
+
 // Issue 12 session 14: a re-find after a loss with a second person in shot. The frame
 // holds the actor (cap12, frame 40, at 0.8×) beside a larger face whose eyes are not the
 // actor's (the same frame at full size behind dark glasses). The cold start's rule, the
 // largest face, re-finds the wrong person; RecoveryFace::Actor matches the actor's
 // templates on every face and finds the actor's eyes where the hand-marked truth puts them.
 TEST(FaceTrackerRecovery, WithTwoPeopleInShotTheActorsTemplatesChooseTheActorsFace) {
-  const auto truth = load_truth();
-  ASSERT_TRUE(truth.count(40));
-  const Truth& t = truth.at(40);
   cv::Mat first, frame40;
-  {
-    cv::VideoCapture cap(footage());
-    ASSERT_TRUE(cap.isOpened()) << "cannot read " << footage() << " (run scripts/fetch-test-data)";
-    for (int i = 0; i <= 40; ++i) ASSERT_TRUE(cap.read(i == 0 ? first : frame40));
-  }
+  Truth t{};
+  ASSERT_NO_FATAL_FAILURE(read_frames_0_and_40(first, frame40, t));
   // The distractor: the frame itself, its eyes behind dark lenses.
   cv::Mat other = frame40.clone();
   const double es = t.lx - t.rx;
@@ -931,6 +1057,63 @@ TEST(FaceTrackerRecovery, WithTwoPeopleInShotTheActorsTemplatesChooseTheActorsFa
   set_option(c, "recovery_face", "largest");
   EXPECT_EQ(c.recovery_face, RecoveryFace::Largest);
   EXPECT_THROW(set_option(c, "recovery_face", "nearest"), faceover::Error);
+}
+
+// The recheck's other side: a second person in shot whom the actor's templates match a
+// little better than the actor, as a second person matched them 0.02 better on
+// facemesh's clip. The frame holds cap12's frame 40 twice, side by side: the actor, with
+// noise (σ 14 grey levels: the templates match it at 0.90), and a clean twin (0.95). The
+// recheck sees both faces. With its margin (0.1) it never moves the pair; with no margin
+// it moves it to the twin, so the margin is what keeps the actor.
+TEST(Recheck, ASecondFaceMatchingALittleBetterDoesNotTakeThePair) {
+  cv::Mat first, frame40;
+  Truth t{};
+  ASSERT_NO_FATAL_FAILURE(read_frames_0_and_40(first, frame40, t));
+  const cv::Scalar grey(90, 110, 130);
+  const cv::Rect twin_px(0, 0, frame40.cols, frame40.rows), actor_px(frame40.cols, 0, frame40.cols, frame40.rows);
+  cv::Mat two(frame40.rows, 2 * frame40.cols, CV_8UC3, grey), alone(two.size(), CV_8UC3, grey);
+  frame40.copyTo(two(twin_px));
+  {
+    cv::Mat noise(frame40.size(), CV_16SC3);
+    cv::RNG rng(12);
+    rng.fill(noise, cv::RNG::NORMAL, 0, 14);
+    cv::Mat noisy;
+    cv::add(frame40, noise, noisy, cv::noArray(), CV_8UC3);
+    noisy.copyTo(two(actor_px));
+  }
+  two(actor_px).copyTo(alone(actor_px));
+  const cv::Point2d want_left(actor_px.x + t.lx, t.ly), want_right(actor_px.x + t.rx, t.ry);
+  const double es = t.lx - t.rx;
+  CascadeEyeDetector detector;
+  ASSERT_EQ(detector.faces(two).size(), 2u);
+  TrackerConfig no_margin;
+  no_margin.recheck_quality_margin = 0;
+  for (const bool margin : {true, false}) {
+    SCOPED_TRACE(margin ? "margin 0.1" : "no margin");
+    FaceTracker tracker(margin ? TrackerConfig{} : no_margin);
+    ASSERT_TRUE(tracker.track(first, 0).templates_cut);
+    const cv::Mat blank(first.size(), first.type(), grey);
+    for (int i = 0; i < TrackerConfig{}.cascade_after_lost; ++i) ASSERT_EQ(tracker.track(blank, 0).status, TrackStatus::Lost);
+    Observation o = tracker.track(alone, 0);  // re-found with nobody else in shot
+    ASSERT_TRUE(o.found);
+    ASSERT_LT(cv::norm(o.left_iris_px - want_left), 0.1 * es);
+    int rechecked = 0, on_actor = 0;
+    const int frames = 3 * TrackerConfig{}.recheck_every_frames;
+    for (int i = 0; i < frames; ++i) {
+      o = tracker.track(two, 0);
+      ASSERT_TRUE(o.found) << "frame " << i;
+      rechecked += o.rechecked;
+      on_actor += cv::norm(o.left_iris_px - want_left) < 0.1 * es && cv::norm(o.right_iris_px - want_right) < 0.1 * es;
+    }
+    if (margin) {
+      EXPECT_EQ(rechecked, 0);
+      EXPECT_EQ(on_actor, frames);
+    } else {
+      EXPECT_EQ(rechecked, 1);
+      EXPECT_LT(on_actor, frames);
+      EXPECT_LT(o.left_iris_px.x, actor_px.x) << "on the twin";
+    }
+  }
 }
 
 TEST(FaceTrackerInput, InvalidProfileIsAnError) {

@@ -168,6 +168,7 @@ std::optional<double> score_pair(const EyeCandidate& left, const EyeCandidate& r
   const double expected = s.expected_separation_px > 0 ? s.expected_separation_px : d;
   const double rel_change = std::abs(d - expected) / expected;
   if (rel_change > s.max_separation_change) return std::nullopt;
+  if (d < s.min_separation_px || (s.max_separation_px > 0 && d > s.max_separation_px)) return std::nullopt;
   if (std::abs(dy) / dx > s.max_slope) return std::nullopt;
   return s.quality_weight * 0.5 * (left.quality + right.quality) - s.distance_weight * rel_change -
          s.horizontal_weight * std::abs(dy) / d + s.skin_weight * std::clamp(skin_between, 0.0, 1.0);
@@ -440,26 +441,47 @@ CascadeFace eyes_from_face_box(const cv::Mat& bgr, cv::Rect face_px, bool gradie
   return eyes;
 }
 
-std::vector<cv::Rect> CascadeEyeDetector::faces(const cv::Mat& bgr, cv::Rect search_px) {
+namespace {
+// The face cascade over `area` of `bgr` scaled by fs (≤ 1), boxes of min_px … max_px at
+// that scale (min_px 0 = a tenth of the scaled width, at least 24; max_px 0 = any) in steps
+// of `scale_step`, back in source pixels, largest first.
+std::vector<cv::Rect> cascade_faces(cv::CascadeClassifier& face, const cv::Mat& bgr, cv::Rect area, double fs, int min_px,
+                                    int max_px, double scale_step) {
   std::vector<cv::Rect> out;
-  if (bgr.empty() || bgr.type() != CV_8UC3) return out;
-  const cv::Rect area = search_px.empty() ? cv::Rect(0, 0, bgr.cols, bgr.rows) : clip(search_px, bgr.size());
-  if (area.width < 24 || area.height < 24) return out;
-  // Faces are searched at <= 400 px width: the cascade's cost grows with the pixel count
-  // and a close-up face stays far above its 24 px minimum.
-  const double fs = std::min(1.0, 400.0 / area.width);
   cv::Mat g = grey_of(bgr(area)), small;
   if (fs < 1.0)
     cv::resize(g, small, cv::Size(), fs, fs, cv::INTER_AREA);
   else
     small = g;
+  if (min_px <= 0) min_px = std::max(24, small.cols / 10);
+  if (small.cols < min_px || small.rows < min_px) return out;
   cv::equalizeHist(small, small);
   std::vector<cv::Rect> found;
-  face_.detectMultiScale(small, found, 1.1, 4, 0, cv::Size(std::max(24, small.cols / 10), std::max(24, small.cols / 10)));
+  face.detectMultiScale(small, found, scale_step, 4, 0, cv::Size(min_px, min_px), cv::Size(max_px, max_px));
   std::sort(found.begin(), found.end(), [](const cv::Rect& a, const cv::Rect& b) { return a.area() > b.area(); });
   for (const auto& f : found)
     out.emplace_back(area.x + int(f.x / fs), area.y + int(f.y / fs), int(f.width / fs), int(f.height / fs));
   return out;
+}
+}  // namespace
+
+std::vector<cv::Rect> CascadeEyeDetector::faces(const cv::Mat& bgr, cv::Rect search_px) {
+  if (bgr.empty() || bgr.type() != CV_8UC3) return {};
+  const cv::Rect area = search_px.empty() ? cv::Rect(0, 0, bgr.cols, bgr.rows) : clip(search_px, bgr.size());
+  if (area.width < 24 || area.height < 24) return {};
+  // Faces are searched at <= 400 px width: the cascade's cost grows with the pixel count
+  // and a close-up face stays far above its 24 px minimum.
+  return cascade_faces(face_, bgr, area, std::min(1.0, 400.0 / area.width), 0, 0, 1.1);
+}
+
+std::vector<cv::Rect> CascadeEyeDetector::faces_sized(const cv::Mat& bgr, double min_width_px, double max_width_px) {
+  if (bgr.empty() || bgr.type() != CV_8UC3 || !(min_width_px > 0) || !(max_width_px >= min_width_px)) return {};
+  const cv::Rect area(0, 0, bgr.cols, bgr.rows);
+  const double fs = std::min({1.0, 400.0 / area.width, 24.0 / min_width_px});
+  const int min_px = std::max(24, int(std::lround(min_width_px * fs)));
+  // Scale steps of 1.2 rather than faces()' 1.1: half the cascade passes, for a look that
+  // runs while tracking.
+  return cascade_faces(face_, bgr, area, fs, min_px, std::max(min_px, int(std::lround(max_width_px * fs))), 1.2);
 }
 
 std::optional<CascadeFace> CascadeEyeDetector::eyes_in(const cv::Mat& bgr, cv::Rect f, bool gradient_centres) {
@@ -507,8 +529,13 @@ std::optional<CascadeFace> CascadeEyeDetector::detect(const cv::Mat& bgr, cv::Re
 
 std::vector<CascadeFace> CascadeEyeDetector::detect_all(const cv::Mat& bgr, cv::Rect search_px, bool gradient_centres,
                                                         bool face_box_eyes) {
+  return eyes_of(bgr, faces(bgr, search_px), gradient_centres, face_box_eyes);
+}
+
+std::vector<CascadeFace> CascadeEyeDetector::eyes_of(const cv::Mat& bgr, const std::vector<cv::Rect>& faces_px,
+                                                     bool gradient_centres, bool face_box_eyes) {
   std::vector<CascadeFace> out;
-  for (const auto& f : faces(bgr, search_px)) {
+  for (const auto& f : faces_px) {
     if (auto face = eyes_in(bgr, f, gradient_centres)) out.push_back(*face);
     else if (face_box_eyes) out.push_back(eyes_from_face_box(bgr, f, gradient_centres));
   }

@@ -95,8 +95,9 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
     else if (value == "lowest") c.mouth_neutral = MouthNeutral::Lowest;
     else bad();
   } else if (key == "nose_depth") {
-    c.nose_depth_per_es = number();
-    if (!(c.nose_depth_per_es > 0)) bad();
+    const double d = number();
+    if (!(d > 0)) bad();  // a rejected value leaves the config as it was
+    c.nose_depth_per_es = d;
   } else if (key == "eye_offset") {
     c.eye_opening_offset_per_es = number();
   } else if (key == "eye_opening") {
@@ -120,6 +121,14 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
     c.eye_roll_follow = flag();
   } else if (key == "brow_check") {
     c.brow_check = flag();
+  } else if (key == "recheck") {
+    const double n = number();
+    if (!(n >= 0 && n == std::floor(n) && n <= 100000)) bad();
+    c.recheck_every_frames = int(n);
+  } else if (key == "neutral_scale") {
+    const double k = number();
+    if (!(k == 0 || k >= 1)) bad();
+    c.neutral_scale_limit = k;
   } else if (key == "recovery_face") {
     if (value == "largest") c.recovery_face = RecoveryFace::Largest;
     else if (value == "actor") c.recovery_face = RecoveryFace::Actor;
@@ -240,6 +249,10 @@ std::optional<EyePair> FaceTracker::search_pair(const cv::Mat& bgr, cv::Rect win
   scoring.expected_separation_px = es_guess;
   scoring.max_separation_change = max_change;
   scoring.expected_angle_rad = angle_rad;
+  if (neutral_.valid() && config_.neutral_scale_limit > 0) {
+    scoring.min_separation_px = neutral_.eye_separation_px / config_.neutral_scale_limit;
+    scoring.max_separation_px = neutral_.eye_separation_px * config_.neutral_scale_limit;
+  }
   std::vector<double> scales{tes / es_guess};
   if (config_.multi_scale) {
     scales.push_back(scales[0] * 0.95);
@@ -289,6 +302,57 @@ std::optional<EyePair> FaceTracker::pair_under(const cv::Mat& bgr, const EyePair
   return std::nullopt;
 }
 
+std::optional<EyePair> FaceTracker::pair_in_faces(const cv::Mat& bgr, const std::vector<CascadeFace>& faces,
+                                                  Observation& obs) {
+  // With more than one person in shot, the face the actor's own templates match best is
+  // the actor's, wherever it is and however large (RecoveryFace::Actor).
+  const double max_change = std::max(config_.scoring.max_separation_change, 0.5);
+  std::optional<EyePair> best;
+  for (const auto& face : faces) {
+    const double es_guess = cv::norm(face.left_eye_px - face.right_eye_px);
+    const cv::Rect window(face.face_px.x, face.face_px.y, face.face_px.width, face.face_px.height * 3 / 5);
+    const auto pair = search_pair(bgr, window, es_guess, max_change, true, 0.0);
+    if (pair && (!best || pair->score > best->score)) {
+      best = pair;
+      obs.cascade_face = face;
+    }
+  }
+  return best;
+}
+
+std::optional<EyePair> FaceTracker::recheck(const cv::Mat& bgr, const EyePair& followed, Observation& obs) {
+  // The recovery's search over every face the cascade sees, each face's scale from its
+  // box's proportions (no eye cascades: this runs while tracking). The followed pair stands
+  // unless the templates match better there with an eye somewhere else: a pair that slid
+  // off the eyes (onto a curtain, or one eye onto its brow) has nothing in the window it
+  // follows to bring it back, and no loss to start a recovery.
+  const auto tc = Clock::now();
+  // Faces the actor's could be: within the neutral scale bound of the neutral head's (or,
+  // before there is one, of the followed pair's), the box 2.63 ES wide (face_box_eye_guess).
+  const double es_ref = neutral_.valid() ? neutral_.eye_separation_px
+                                         : cv::norm(followed.left.centre_px - followed.right.centre_px);
+  const double range = std::max(config_.neutral_scale_limit, 2.0), box_per_es = 1.0 / (0.69 - 0.31);
+  std::vector<CascadeFace> faces;
+  for (const auto& box : cascades_->faces_sized(bgr, box_per_es * es_ref / range, box_per_es * es_ref * range))
+    faces.push_back(face_box_eye_guess(box));
+  Observation scratch;  // cascade_face only when the pair is taken
+  std::optional<EyePair> other = pair_in_faces(bgr, faces, scratch);
+  const auto quality = [](const EyePair& p) { return 0.5 * (p.left.quality + p.right.quality); };
+  const double es = cv::norm(followed.left.centre_px - followed.right.centre_px);
+  const bool elsewhere =
+      other && std::max(cv::norm(other->left.centre_px - followed.left.centre_px),
+                        cv::norm(other->right.centre_px - followed.right.centre_px)) > config_.recheck_moved_per_es * es;
+  if (elsewhere && other->score >= config_.min_pair_score &&
+      quality(*other) > quality(followed) + config_.recheck_quality_margin) {
+    obs.rechecked = true;
+    obs.cascade_face = scratch.cascade_face;
+  } else {
+    other.reset();
+  }
+  obs.timings.cold_start_us += us_since(tc);
+  return other;
+}
+
 bool FaceTracker::locate_eyes(const cv::Mat& bgr, Observation& obs) {
   const auto t0 = Clock::now();
   const double tes = templates_.eye_separation_px;
@@ -310,6 +374,10 @@ bool FaceTracker::locate_eyes(const cv::Mat& bgr, Observation& obs) {
     if (best && config_.brow_check) {
       if (auto eyes = pair_under(bgr, *best, es_guess, lost_frames_ > 0, angle)) best = eyes;
     }
+    if (best && config_.recheck_every_frames > 0 && ++frames_since_recheck_ >= config_.recheck_every_frames) {
+      frames_since_recheck_ = 0;
+      if (auto other = recheck(bgr, *best, obs)) best = other;
+    }
   } else if (config_.recovery == Recovery::Cascade || !have_last_) {
     // Find the face again (or, with a profile, the first time) and match the actor's
     // templates over its upper part at the scale the cascade suggests. A search from a
@@ -323,17 +391,7 @@ bool FaceTracker::locate_eyes(const cv::Mat& bgr, Observation& obs) {
       faces.push_back(*face);
     }
     obs.timings.cold_start_us += us_since(tc);
-    // With more than one person in shot, the face the actor's own templates match best is
-    // the actor's, wherever it is and however large (RecoveryFace::Actor).
-    for (const auto& face : faces) {
-      const double es_guess = cv::norm(face.left_eye_px - face.right_eye_px);
-      const cv::Rect window(face.face_px.x, face.face_px.y, face.face_px.width, face.face_px.height * 3 / 5);
-      const auto pair = search_pair(bgr, window, es_guess, max_change, true, 0.0);
-      if (pair && (!best || pair->score > best->score)) {
-        best = pair;
-        obs.cascade_face = face;
-      }
-    }
+    best = pair_in_faces(bgr, faces, obs);
     // No face (obs.cascade_face, set by find_face/find_faces, stays the largest when none
     // pairs): the whole frame.
     if (faces.empty() && have_last_) {

@@ -88,6 +88,11 @@ struct PairScoring {
   double skin_weight = 0.5;            ///< × skin fraction between the eyes (the nose)
   double max_separation_change = 0.35; ///< pairs with |d − expected|/expected above are rejected
   double max_slope = 0.5;              ///< pairs with |dy|/|dx| above are rejected
+  /// Absolute bounds on the pair's separation (px; 0 = none), whatever the expected one:
+  /// TrackerConfig::neutral_scale_limit sets them about the neutral head's, so that a pair
+  /// allowed max_separation_change frame after frame cannot creep to a scale no actor's
+  /// face takes.
+  double min_separation_px = 0, max_separation_px = 0;
   /// The eye line's expected angle (rad, as cut_patch): the horizontal term and the slope
   /// test read a pair's angle from it, and the subject's left eye must lie ahead along
   /// it. 0 = the paper's level line; TrackerConfig::eye_roll_follow passes the last one.
@@ -265,10 +270,20 @@ class CascadeEyeDetector {
   /// (RecoveryFace::Actor).
   std::vector<CascadeFace> detect_all(const cv::Mat& bgr, cv::Rect search_px = {}, bool gradient_centres = false,
                                       bool face_box_eyes = false);
+  /// The face cascade's boxes in source pixels, largest first (`search_px` empty = the
+  /// whole frame): the first half of detect_all(), the cheap one.
+  std::vector<cv::Rect> faces(const cv::Mat& bgr, cv::Rect search_px = {});
+  /// The face cascade's boxes of widths `min_width_px` … `max_width_px` (source pixels,
+  /// 0 < min ≤ max), largest first, over the whole frame. The frame is searched at the
+  /// scale that makes `min_width_px` the cascade's 24 px window (never above faces()'
+  /// scale), so a face of known size costs a small fraction of faces(): what a check while
+  /// tracking can afford (TrackerConfig::recheck_every_frames).
+  std::vector<cv::Rect> faces_sized(const cv::Mat& bgr, double min_width_px, double max_width_px);
+  /// detect_all()'s second half: the eyes of each of `faces_px` (as faces() returns them).
+  std::vector<CascadeFace> eyes_of(const cv::Mat& bgr, const std::vector<cv::Rect>& faces_px, bool gradient_centres,
+                                   bool face_box_eyes);
 
  private:
-  /// The face cascade's boxes in source pixels, largest first.
-  std::vector<cv::Rect> faces(const cv::Mat& bgr, cv::Rect search_px);
   /// One eye on each side of `face_px`'s upper half from the eye cascades, or nullopt.
   std::optional<CascadeFace> eyes_in(const cv::Mat& bgr, cv::Rect face_px, bool gradient_centres);
 

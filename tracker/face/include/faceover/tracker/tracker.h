@@ -102,6 +102,9 @@ struct Observation {
   /// nullopt when they did not run or found no face.
   std::optional<CascadeFace> cascade_face;
   bool templates_cut = false;       ///< this frame's cold start cut the templates (FaceTracker::template_centres())
+  /// This frame's recheck (TrackerConfig::recheck_every_frames) moved the pair; cascade_face
+  /// is the face it was found in.
+  bool rechecked = false;
   StageTimings timings;
   BrowReading brows;                ///< BrowCue::Position's reading (measured = false otherwise)
   cv::Mat mouth_outline;            ///< Fig. 7 outline over regions.mouth (CV_8UC1), may be empty
@@ -215,6 +218,32 @@ struct TrackerConfig {
   /// not a fitted value. Costs a second, smaller eye search per tracked frame.
   bool brow_check = true;
   double brow_check_down_per_es = 0.4, brow_check_half_per_es = 0.2;
+  /// Beyond the paper (issue 12 session 15, `neutral_scale=<factor>`, 0 = off): once the
+  /// neutral head is known, no eye pair is accepted whose separation is more than this
+  /// factor from the neutral one (PairScoring::min/max_separation_px), in tracking and
+  /// recovery alike. The per-frame limit (PairScoring::max_separation_change, 35 %) alone
+  /// lets a pair that has slid off the eyes creep frame after frame to any scale: on the
+  /// gaze-detection clip the templates left the eyes in a sideways glance and settled on
+  /// the curtain at 2.6× the neutral separation for 700 frames. 2 = the actor's distance
+  /// to the camera halved or doubled; the tune clip cap12's own range is 0.68–1.35×.
+  double neutral_scale_limit = 2.0;
+  /// Beyond the paper (issue 12 session 15, `recheck=<frames>`, 0 = off): every this many
+  /// tracked frames the face cascade looks at the whole frame, and the actor's templates
+  /// are searched over the upper part of each face it sees (the recovery's search,
+  /// RecoveryFace::Actor's, at the scale of the face box's proportions, level). That pair
+  /// replaces the followed one when its mean match quality is more than
+  /// `recheck_quality_margin` higher and one of its eyes lies more than
+  /// `recheck_moved_per_es` from the followed pair's. A pair that slid off the
+  /// eyes onto something eye-like (a curtain, hair, one eye onto its brow) otherwise stays
+  /// there as long as it matches above min_quality: the window it follows holds nothing
+  /// better, and only a loss starts a recovery. Nothing changes when no face is seen (a
+  /// turned head the cascade misses). 25 = once a second at 25 fps; the cost is one
+  /// face-cascade pass and one template search per face (docs/performance.md).
+  int recheck_every_frames = 25;
+  /// The margin: on the tune clips a pair off the eyes matched 0.19–0.38 below the eyes
+  /// the recheck found (gaze-detection), while a switch gaining 0.08 moved facefilter's
+  /// video from one squeezed-eye pair to a worse one (docs/tracker.md "The recheck").
+  double recheck_moved_per_es = 0.2, recheck_quality_margin = 0.1;
   /// `recovery_face=largest|actor`. With one face in shot both are the same search.
   RecoveryFace recovery_face = RecoveryFace::Actor;
   /// The locator Recovery::Cascade moves the cascades' eyes with (cascade eyes and the
@@ -310,7 +339,7 @@ struct TrackerConfig {
 /// Sets one TrackerConfig field by name from text, for command lines and tools:
 /// `eye_centres` = darkest|gradient, `face_box_eyes` = 0|1, `eye_refine` = 0|1, `eye_subpixel` = 0|1 (the per-frame
 /// refinement's EyeCentreSearch::subpixel), `pose` = paper|points|points_pitch|fused|cylinder,
-/// `recovery` = widen|cascade, `recovery_eye_centres` = darkest|gradient, `recovery_face` = largest|actor, `brow_check` = 0|1, `mouth_open` = fixed|calibrated, `mouth_neutral` = first|lowest, `mouth_margin` = <ES>,
+/// `recovery` = widen|cascade, `recovery_eye_centres` = darkest|gradient, `recovery_face` = largest|actor, `recheck` = <frames> (0 = off), `brow_check` = 0|1, `neutral_scale` = <factor> (0 = off, else ≥ 1), `mouth_open` = fixed|calibrated, `mouth_neutral` = first|lowest, `mouth_margin` = <ES>,
 /// `nose_depth` = <ES>, `eye_offset` = <ES>, `eye_opening` = 0|1, `eye_report` = iris|match|mean, `eye_refine_reach` = <ES> (the
 /// per-frame refinement's reach across the eye line, ±0.75× that up and down; 0 < r ≤ 0.5),
 /// `eye_refine_down` = <ES> (its reach below the matched eye alone, 0…0.5), `eye_roll_follow` = 0|1, `au12` = corners|crows,
@@ -380,6 +409,12 @@ class FaceTracker {
   /// otherwise (`chosen` stands).
   std::optional<EyePair> pair_under(const cv::Mat& bgr, const EyePair& chosen, double es_guess, bool lost_search,
                                     double angle_rad);
+  /// The best pair of the actor's templates over the upper part of each face (the
+  /// recovery's search); sets obs.cascade_face to the face it lies in.
+  std::optional<EyePair> pair_in_faces(const cv::Mat& bgr, const std::vector<CascadeFace>& faces, Observation& obs);
+  /// TrackerConfig::recheck_every_frames: the pair the templates match better in the faces
+  /// the cascade sees, with an eye elsewhere (sets obs.rechecked); nullopt otherwise.
+  std::optional<EyePair> recheck(const cv::Mat& bgr, const EyePair& followed, Observation& obs);
   void measure(const cv::Mat& bgr, Observation& obs);
   /// Au12Source::LipCorners: AU12 from obs.lip_corners through au12_corners_.
   void read_au12_from_corners(Observation& obs);
@@ -408,6 +443,7 @@ class FaceTracker {
   bool have_last_ = false;
   cv::Point2d last_left_, last_right_;
   int lost_frames_ = 0;
+  int frames_since_recheck_ = 0;
 };
 
 }  // namespace faceover::tracker
