@@ -166,6 +166,9 @@ void BM_TrackPaperConfig(benchmark::State& state) {
   cfg.mouth_open = faceover::tracker::MouthOpen::Fixed;
   cfg.eye_roll_follow = false;
   cfg.eye_opening_offset_per_es = 0;
+  cfg.brow_check = false;  // sessions 14 and 15's additions are not the paper's either
+  cfg.recheck_every_frames = 0;
+  cfg.neutral_scale_limit = 0;
   FaceTracker tracker(cfg);
   for (const auto& f : frames) tracker.track(f, 0);
   std::size_t i = 0;

@@ -65,6 +65,8 @@ enum class TrackStatus : uint32_t {
 };
 
 struct StageTimings {  ///< microseconds spent in each stage this frame
+  /// cold_start_us: the cascades and the searches over their faces (a cold start, a
+  /// recovery or a recheck); eyes_us includes it on a recovery or recheck frame.
   double cold_start_us = 0, eyes_us = 0, skin_us = 0, head_us = 0, pose_us = 0, mouth_us = 0,
          wrinkles_us = 0, total_us = 0;
 };
