@@ -136,6 +136,36 @@ TEST(EyeMatching, TemplatesCutFromOneFrameFindTheEyesInAShiftedFrame) {
   expect_on_the_eyes(*best, face, 1.6, 1.6);
 }
 
+// EyeSearch::iris_band_per_es (the recheck's masked match): what lies inside the band is
+// left out of the match. Painting over each drawn eye's iris band (±0.12 ES about its centre,
+// inside the ±0.15 ES band) leaves the masked match where it was, at the same quality; the
+// whole templates' match drops.
+TEST(EyeMatching, WithTheIrisBandLeftOutWhatIsInsideItDoesNotCount) {
+  DrawnFace face;
+  const double es = face.eye_separation;
+  const cv::Mat img = face.draw();
+  const EyeTemplates t = cut_eye_templates(img, face.left_eye(), face.right_eye(), 40.0);
+  ASSERT_TRUE(t.valid());
+  const EyeSearch whole{cv::Rect(100, 80, 200, 120), 40.0 / 60.0, 4, 0.3, false};
+  EyeSearch masked = whole;
+  masked.iris_band_per_es = 0.15;
+  cv::Mat painted = img.clone();
+  for (const cv::Point2d e : {face.left_eye(), face.right_eye()})
+    cv::rectangle(painted, cv::Point(int(e.x - 0.12 * es), int(e.y - 0.2 * es)), cv::Point(int(e.x + 0.12 * es), int(e.y + 0.2 * es)),
+                  face.skin, cv::FILLED);
+  const auto q = [](const EyePair& p) { return 0.5 * (p.left.quality + p.right.quality); };
+  const auto m0 = drawn_best_pair(img, t, masked, es), m1 = drawn_best_pair(painted, t, masked, es);
+  const auto w0 = drawn_best_pair(img, t, whole, es), w1 = drawn_best_pair(painted, t, whole, es);
+  ASSERT_TRUE(m0 && m1 && w0);
+  expect_on_the_eyes(*m0, face, 1.6, 1.6);
+  expect_on_the_eyes(*m1, face, 1.6, 1.6);
+  EXPECT_NEAR(q(*m1), q(*m0), 0.02) << "masked " << q(*m0) << " → " << q(*m1);
+  // OpenCV 4.6's masked TM_CCOEFF_NORMED reads 0.88, not 1, on the very frame the templates
+  // were cut from (its masked mean); the recheck compares masked with masked only.
+  EXPECT_GT(q(*m0), 0.85);
+  EXPECT_LT(w1 ? q(*w1) : 0.0, q(*w0) - 0.2) << "whole " << q(*w0) << " → " << (w1 ? q(*w1) : 0.0);
+}
+
 TEST(EyeMatching, RollOfARotatedDrawnFaceHasTheRotationsSign) {
   DrawnFace face;
   const EyeTemplates t = cut_eye_templates(face.draw(), face.left_eye(), face.right_eye(), 40.0);

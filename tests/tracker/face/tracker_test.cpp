@@ -768,6 +768,13 @@ TEST(Recheck, APairLedOffTheEyesGoesBackToTheActorsFaceAtTheNextRecheck) {
   EXPECT_THROW(set_option(off, "recheck", "2.5"), faceover::Error);
   EXPECT_THROW(set_option(off, "recheck", "-1"), faceover::Error);
   EXPECT_EQ(TrackerConfig{}.recheck_every_frames, 25);
+  EXPECT_EQ(TrackerConfig{}.recheck_iris_band_per_es, 0.15);
+  TrackerConfig band;
+  set_option(band, "recheck_iris_band", "0");
+  EXPECT_EQ(band.recheck_iris_band_per_es, 0.0);
+  EXPECT_THROW(set_option(band, "recheck_iris_band", "0.3"), faceover::Error);
+  EXPECT_THROW(set_option(band, "recheck_iris_band", "-0.1"), faceover::Error);
+  EXPECT_EQ(band.recheck_iris_band_per_es, 0.0);  // a refused value leaves it as it was
   for (const bool recheck : {false, true}) {
     SCOPED_TRACE(recheck ? "recheck=25" : "recheck=0");
     FaceTracker tracker(recheck ? TrackerConfig{} : off);

@@ -244,7 +244,15 @@ void match_eyes(const cv::Mat& bgr, const EyeTemplates& t, const EyeSearch& sear
   auto run = [&](const cv::Mat& templ, std::vector<EyeCandidate>& out) {
     if (work.cols < templ.cols || work.rows < templ.rows) return;
     cv::Mat resp;
-    cv::matchTemplate(work, templ, resp, cv::TM_CCOEFF_NORMED);
+    const int band = int(std::lround(search.iris_band_per_es * t.eye_separation_px));
+    if (band > 0 && 2 * band + 1 < templ.cols) {
+      cv::Mat mask(templ.size(), CV_8UC1, cv::Scalar(255));
+      mask.colRange(templ.cols / 2 - band, templ.cols / 2 + band + 1).setTo(0);
+      cv::matchTemplate(work, templ, resp, cv::TM_CCOEFF_NORMED, mask);
+      cv::patchNaNs(resp, -1.0);  // a flat patch under the mask has no correlation
+    } else {
+      cv::matchTemplate(work, templ, resp, cv::TM_CCOEFF_NORMED);
+    }
     const int sep = std::max(2, templ.rows / 3);
     for (auto c : response_peaks(resp, search.candidates_per_eye, search.min_quality, sep, search.subpixel)) {
       // Template centre in working pixels → source pixels (pixel centres map as (x+0.5)/s−0.5).

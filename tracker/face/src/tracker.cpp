@@ -125,6 +125,10 @@ void set_option(TrackerConfig& c, const std::string& key, const std::string& val
     const double n = number();
     if (!(n >= 0 && n == std::floor(n) && n <= 100000)) bad();
     c.recheck_every_frames = int(n);
+  } else if (key == "recheck_iris_band") {
+    const double b = number();
+    if (!(b >= 0 && b < 0.3)) bad();
+    c.recheck_iris_band_per_es = b;
   } else if (key == "neutral_scale") {
     const double k = number();
     if (!(k == 0 || k >= 1)) bad();
@@ -265,7 +269,7 @@ std::optional<EyePair> FaceTracker::search_pair(const cv::Mat& bgr, cv::Rect win
   std::optional<EyePair> best;
   std::vector<EyeCandidate> lefts, rights;
   for (double s : scales) {
-    EyeSearch search{window, s, 4, config_.min_quality, config_.subpixel, angle_rad};
+    EyeSearch search{window, s, 4, config_.min_quality, config_.subpixel, angle_rad, iris_band_per_es_};
     match_eyes(bgr, templates_, search, lefts, rights);
     // One skin mask over the union of the candidate pairs' strips serves every pair's
     // "nose" test.
@@ -336,14 +340,33 @@ std::optional<EyePair> FaceTracker::recheck(const cv::Mat& bgr, const EyePair& f
   for (const auto& box : cascades_->faces_sized(bgr, box_per_es * es_ref / range, box_per_es * es_ref * range))
     faces.push_back(face_box_eye_guess(box));
   Observation scratch;  // cascade_face only when the pair is taken
-  std::optional<EyePair> other = pair_in_faces(bgr, faces, scratch);
   const auto quality = [](const EyePair& p) { return 0.5 * (p.left.quality + p.right.quality); };
   const double es = cv::norm(followed.left.centre_px - followed.right.centre_px);
+  // With recheck_iris_band_per_es both sides are scored without the iris band: the followed
+  // pair by the best masked match just around it, the faces' pairs by a masked search.
+  double followed_quality = quality(followed);
+  std::optional<EyePair> other;
+  {
+    struct Band {  // the masked search for this scope only, whatever is thrown
+      double& band;
+      Band(double& b, double v) : band(b) { band = v; }
+      ~Band() { band = 0; }
+    } masked(iris_band_per_es_, config_.recheck_iris_band_per_es);
+    if (iris_band_per_es_ > 0) {
+      const double k = es / templates_.eye_separation_px;
+      const cv::Rect near = around(followed.left.centre_px, followed.right.centre_px,
+                                   0.1 * es + k * templates_.left.cols / 2.0 + 2, 0.1 * es + k * templates_.left.rows / 2.0 + 2);
+      const auto again = search_pair(bgr, near, es, config_.scoring.max_separation_change, false,
+                                     eye_line_angle_rad(followed.left.centre_px, followed.right.centre_px));
+      followed_quality = again ? quality(*again) : 0.0;
+    }
+    other = pair_in_faces(bgr, faces, scratch);
+  }
   const bool elsewhere =
       other && std::max(cv::norm(other->left.centre_px - followed.left.centre_px),
                         cv::norm(other->right.centre_px - followed.right.centre_px)) > config_.recheck_moved_per_es * es;
   if (elsewhere && other->score >= config_.min_pair_score &&
-      quality(*other) > quality(followed) + config_.recheck_quality_margin) {
+      quality(*other) > followed_quality + config_.recheck_quality_margin) {
     obs.rechecked = true;
     obs.cascade_face = scratch.cascade_face;
   } else {

@@ -56,7 +56,7 @@ constexpr const char* kUsage =
     "                  nose_depth=<ES>, eye_offset=<ES>, eye_subpixel=0|1, eye_opening=0|1,\n"
     "                  eye_report=iris|match|mean,\n"
     "                  eye_refine_reach=<ES>, eye_refine_down=<ES>, eye_roll_follow=0|1, brow_check=0|1,\n"
-    "                  recheck=<frames>, neutral_scale=<factor>,\n"
+    "                  recheck=<frames>, recheck_iris_band=<ES>, neutral_scale=<factor>,\n"
     "                  au12=corners|crows, lip_corner_pull=<ES>,\n"
     "                  brows=wrinkles|position, wrinkle_illum=0|1\n";
 

@@ -139,6 +139,11 @@ struct EyeSearch {
   /// this angle about its centre (as cut_patch), so templates cut level meet an eye line
   /// at this angle level. The searched area is the window's size, turned; 0 = upright.
   double angle_rad = 0;
+  /// Beyond the paper (TrackerConfig::recheck_iris_band_per_es): > 0 leaves a vertical band
+  /// of ± this many of the templates' eye separations about each template's centre out of
+  /// the match (cv::matchTemplate's mask), so what is matched is the lids and corners, which
+  /// do not move with gaze, and not the iris, which does. 0 = the whole template.
+  double iris_band_per_es = 0;
 };
 
 /// Matches both templates inside `search.window_px` resized by `search.scale`, and

@@ -246,6 +246,15 @@ struct TrackerConfig {
   /// the recheck found (gaze-detection), while a switch gaining 0.08 moved facefilter's
   /// video from one squeezed-eye pair to a worse one (docs/tracker.md "The recheck").
   double recheck_moved_per_es = 0.2, recheck_quality_margin = 0.1;
+  /// `recheck_iris_band=<ES>` (0 = the whole templates): the recheck scores both sides, the
+  /// followed pair (its best match just around it) and the faces' pairs, with the templates
+  /// matched without a vertical band of ± this many ES about their centre
+  /// (EyeSearch::iris_band_per_es), the iris's path as the gaze moves. On a sideways glance
+  /// iris-cut templates match the real eyes worse than a curtain (gaze-detection's clip,
+  /// 0.49 against 0.55); without the band the lids and corners still match (0.84 against
+  /// 0.64). Only the recheck: masking every search lost on the validation clips
+  /// (docs/tracker.md "The recheck and the neutral-scale bound").
+  double recheck_iris_band_per_es = 0.15;
   /// `recovery_face=largest|actor`. With one face in shot both are the same search.
   RecoveryFace recovery_face = RecoveryFace::Actor;
   /// The locator Recovery::Cascade moves the cascades' eyes with (cascade eyes and the
@@ -341,7 +350,7 @@ struct TrackerConfig {
 /// Sets one TrackerConfig field by name from text, for command lines and tools:
 /// `eye_centres` = darkest|gradient, `face_box_eyes` = 0|1, `eye_refine` = 0|1, `eye_subpixel` = 0|1 (the per-frame
 /// refinement's EyeCentreSearch::subpixel), `pose` = paper|points|points_pitch|fused|cylinder,
-/// `recovery` = widen|cascade, `recovery_eye_centres` = darkest|gradient, `recovery_face` = largest|actor, `recheck` = <frames> (0 = off), `brow_check` = 0|1, `neutral_scale` = <factor> (0 = off, else ≥ 1), `mouth_open` = fixed|calibrated, `mouth_neutral` = first|lowest, `mouth_margin` = <ES>,
+/// `recovery` = widen|cascade, `recovery_eye_centres` = darkest|gradient, `recovery_face` = largest|actor, `recheck` = <frames> (0 = off), `recheck_iris_band` = <ES> (0 … 0.3, 0 = whole templates), `brow_check` = 0|1, `neutral_scale` = <factor> (0 = off, else ≥ 1), `mouth_open` = fixed|calibrated, `mouth_neutral` = first|lowest, `mouth_margin` = <ES>,
 /// `nose_depth` = <ES>, `eye_offset` = <ES>, `eye_opening` = 0|1, `eye_report` = iris|match|mean, `eye_refine_reach` = <ES> (the
 /// per-frame refinement's reach across the eye line, ±0.75× that up and down; 0 < r ≤ 0.5),
 /// `eye_refine_down` = <ES> (its reach below the matched eye alone, 0…0.5), `eye_roll_follow` = 0|1, `au12` = corners|crows,
@@ -446,6 +455,7 @@ class FaceTracker {
   cv::Point2d last_left_, last_right_;
   int lost_frames_ = 0;
   int frames_since_recheck_ = 0;
+  double iris_band_per_es_ = 0;     ///< search_pair's EyeSearch::iris_band_per_es; set only inside recheck()
 };
 
 }  // namespace faceover::tracker
