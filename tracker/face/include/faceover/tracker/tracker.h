@@ -242,9 +242,11 @@ struct TrackerConfig {
   /// turned head the cascade misses). 25 = once a second at 25 fps; the cost is one
   /// face-cascade pass and one template search per face (docs/performance.md).
   int recheck_every_frames = 25;
-  /// The margin: on the tune clips a pair off the eyes matched 0.19–0.38 below the eyes
-  /// the recheck found (gaze-detection), while a switch gaining 0.08 moved facefilter's
-  /// video from one squeezed-eye pair to a worse one (docs/tracker.md "The recheck").
+  /// The margin, read off the tune clips with the whole templates (before
+  /// recheck_iris_band): a pair off the eyes matched 0.19–0.38 below the eyes the recheck
+  /// found (gaze-detection), while a switch gaining 0.08 moved facefilter's video from one
+  /// squeezed-eye pair to a worse one (docs/tracker.md "The recheck and the neutral-scale
+  /// bound"). The masked scores kept it: no clip but gaze-detection changed.
   double recheck_moved_per_es = 0.2, recheck_quality_margin = 0.1;
   /// `recheck_iris_band=<ES>` (0 = the whole templates): the recheck scores both sides, the
   /// followed pair (its best match just around it) and the faces' pairs, with the templates
