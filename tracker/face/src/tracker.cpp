@@ -245,7 +245,7 @@ bool FaceTracker::cold_start(const cv::Mat& bgr, Observation& obs) {
 }
 
 std::optional<EyePair> FaceTracker::search_pair(const cv::Mat& bgr, cv::Rect window, double es_guess,
-                                                double max_change, bool lost_search, double angle_rad) {
+                                                double max_change, bool lost_search, double angle_rad, double iris_band_per_es) {
   window = clip(window, bgr.size());
   if (window.empty() || !(es_guess > 1)) return std::nullopt;
   const double tes = templates_.eye_separation_px;
@@ -269,7 +269,7 @@ std::optional<EyePair> FaceTracker::search_pair(const cv::Mat& bgr, cv::Rect win
   std::optional<EyePair> best;
   std::vector<EyeCandidate> lefts, rights;
   for (double s : scales) {
-    EyeSearch search{window, s, 4, config_.min_quality, config_.subpixel, angle_rad, iris_band_per_es_};
+    EyeSearch search{window, s, 4, config_.min_quality, config_.subpixel, angle_rad, iris_band_per_es};
     match_eyes(bgr, templates_, search, lefts, rights);
     // One skin mask over the union of the candidate pairs' strips serves every pair's
     // "nose" test.
@@ -307,7 +307,7 @@ std::optional<EyePair> FaceTracker::pair_under(const cv::Mat& bgr, const EyePair
 }
 
 std::optional<EyePair> FaceTracker::pair_in_faces(const cv::Mat& bgr, const std::vector<CascadeFace>& faces,
-                                                  Observation& obs) {
+                                                  Observation& obs, double iris_band_per_es) {
   // With more than one person in shot, the face the actor's own templates match best is
   // the actor's, wherever it is and however large (RecoveryFace::Actor).
   const double max_change = std::max(config_.scoring.max_separation_change, 0.5);
@@ -315,7 +315,7 @@ std::optional<EyePair> FaceTracker::pair_in_faces(const cv::Mat& bgr, const std:
   for (const auto& face : faces) {
     const double es_guess = cv::norm(face.left_eye_px - face.right_eye_px);
     const cv::Rect window(face.face_px.x, face.face_px.y, face.face_px.width, face.face_px.height * 3 / 5);
-    const auto pair = search_pair(bgr, window, es_guess, max_change, true, 0.0);
+    const auto pair = search_pair(bgr, window, es_guess, max_change, true, 0.0, iris_band_per_es);
     if (pair && (!best || pair->score > best->score)) {
       best = pair;
       obs.cascade_face = face;
@@ -332,10 +332,13 @@ std::optional<EyePair> FaceTracker::recheck(const cv::Mat& bgr, const EyePair& f
   // follows to bring it back, and no loss to start a recovery.
   const auto tc = Clock::now();
   // Faces the actor's could be: within the neutral scale bound of the neutral head's (or,
-  // before there is one, of the followed pair's), the box 2.63 ES wide (face_box_eye_guess).
+  // before there is one, of the followed pair's), a box 2.63 ES wide (face_box_eye_guess's
+  // proportions).
   const double es_ref = neutral_.valid() ? neutral_.eye_separation_px
                                          : cv::norm(followed.left.centre_px - followed.right.centre_px);
-  const double range = std::max(config_.neutral_scale_limit, 2.0), box_per_es = 1.0 / (0.69 - 0.31);
+  const CascadeFace unit = face_box_eye_guess(cv::Rect(0, 0, 1000, 1000));
+  const double box_per_es = 1000.0 / cv::norm(unit.left_eye_px - unit.right_eye_px);
+  const double range = std::max(config_.neutral_scale_limit, 2.0);
   std::vector<CascadeFace> faces;
   for (const auto& box : cascades_->faces_sized(bgr, box_per_es * es_ref / range, box_per_es * es_ref * range))
     faces.push_back(face_box_eye_guess(box));
@@ -345,23 +348,16 @@ std::optional<EyePair> FaceTracker::recheck(const cv::Mat& bgr, const EyePair& f
   // With recheck_iris_band_per_es both sides are scored without the iris band: the followed
   // pair by the best masked match just around it, the faces' pairs by a masked search.
   double followed_quality = quality(followed);
-  std::optional<EyePair> other;
-  {
-    struct Band {  // the masked search for this scope only, whatever is thrown
-      double& band;
-      Band(double& b, double v) : band(b) { band = v; }
-      ~Band() { band = 0; }
-    } masked(iris_band_per_es_, config_.recheck_iris_band_per_es);
-    if (iris_band_per_es_ > 0) {
-      const double k = es / templates_.eye_separation_px;
-      const cv::Rect near = around(followed.left.centre_px, followed.right.centre_px,
-                                   0.1 * es + k * templates_.left.cols / 2.0 + 2, 0.1 * es + k * templates_.left.rows / 2.0 + 2);
-      const auto again = search_pair(bgr, near, es, config_.scoring.max_separation_change, false,
-                                     eye_line_angle_rad(followed.left.centre_px, followed.right.centre_px));
-      followed_quality = again ? quality(*again) : 0.0;
-    }
-    other = pair_in_faces(bgr, faces, scratch);
+  const double band = config_.recheck_iris_band_per_es;
+  if (band > 0) {
+    const double k = es / templates_.eye_separation_px;
+    const cv::Rect near = around(followed.left.centre_px, followed.right.centre_px,
+                                 0.1 * es + k * templates_.left.cols / 2.0 + 2, 0.1 * es + k * templates_.left.rows / 2.0 + 2);
+    const auto again = search_pair(bgr, near, es, config_.scoring.max_separation_change, false,
+                                   eye_line_angle_rad(followed.left.centre_px, followed.right.centre_px), band);
+    followed_quality = again ? quality(*again) : 0.0;
   }
+  std::optional<EyePair> other = pair_in_faces(bgr, faces, scratch, band);
   const bool elsewhere =
       other && std::max(cv::norm(other->left.centre_px - followed.left.centre_px),
                         cv::norm(other->right.centre_px - followed.right.centre_px)) > config_.recheck_moved_per_es * es;

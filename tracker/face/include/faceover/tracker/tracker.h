@@ -414,17 +414,20 @@ class FaceTracker {
   std::vector<CascadeFace> find_faces(const cv::Mat& bgr, EyeCentres locator, Observation& obs);
   /// The best-scoring eye pair of the actor's templates within `window` (clipped to the
   /// frame), matched at the scale of `es_guess` (and around it with multi_scale, wider when
-  /// `lost_search`), the search turned by `angle_rad`; nullopt when nothing pairs.
+  /// `lost_search`), the search turned by `angle_rad`, the templates' iris band left out
+  /// with `iris_band_per_es` > 0 (EyeSearch's; the recheck's); nullopt when nothing pairs.
   std::optional<EyePair> search_pair(const cv::Mat& bgr, cv::Rect window, double es_guess, double max_change,
-                                     bool lost_search, double angle_rad);
+                                     bool lost_search, double angle_rad, double iris_band_per_es = 0);
   /// TrackerConfig::brow_check: the pair search_pair() finds in the band below `chosen`
   /// with the same last pair, when it scores better and both its eyes are lower; nullopt
   /// otherwise (`chosen` stands).
   std::optional<EyePair> pair_under(const cv::Mat& bgr, const EyePair& chosen, double es_guess, bool lost_search,
                                     double angle_rad);
   /// The best pair of the actor's templates over the upper part of each face (the
-  /// recovery's search); sets obs.cascade_face to the face it lies in.
-  std::optional<EyePair> pair_in_faces(const cv::Mat& bgr, const std::vector<CascadeFace>& faces, Observation& obs);
+  /// recovery's search; `iris_band_per_es` as EyeSearch's); sets obs.cascade_face to the
+  /// face it lies in.
+  std::optional<EyePair> pair_in_faces(const cv::Mat& bgr, const std::vector<CascadeFace>& faces, Observation& obs,
+                                       double iris_band_per_es = 0);
   /// TrackerConfig::recheck_every_frames: the pair the templates match better in the faces
   /// the cascade sees, with an eye elsewhere (sets obs.rechecked); nullopt otherwise.
   std::optional<EyePair> recheck(const cv::Mat& bgr, const EyePair& followed, Observation& obs);
@@ -457,7 +460,6 @@ class FaceTracker {
   cv::Point2d last_left_, last_right_;
   int lost_frames_ = 0;
   int frames_since_recheck_ = 0;
-  double iris_band_per_es_ = 0;     ///< search_pair's EyeSearch::iris_band_per_es; set only inside recheck()
 };
 
 }  // namespace faceover::tracker
